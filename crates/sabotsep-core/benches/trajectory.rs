@@ -6,7 +6,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{UnitQuaternion, Vector3};
 use sabotsep_core::dynamics::state::BodyState;
 use sabotsep_core::integrate::OdeSystem;
-use sabotsep_core::sim::symmetric::FreePhase;
+use sabotsep_core::sim::symmetric::{solve_plain, FreePhase};
 use sabotsep_core::sim::{petal, simulate, Problem, ProblemSpec, Regime};
 use std::hint::black_box;
 
@@ -32,6 +32,24 @@ fn bench(c: &mut Criterion) {
     c.bench_function("trajectory hvp_009 symmetric modified rkf78", |b| {
         b.iter(|| black_box(simulate(black_box(&p))))
     });
+    // The ODE the SciPy comparison integrates (benchmarks/trajectory.py).
+    let rkf78 = sabotsep_core::integrate::builtin("rkf78").expect("built-in tableau");
+    c.bench_function(
+        "phase: on the rod, interaction, no events, rkf78 1e-8",
+        |b| {
+            b.iter(|| {
+                let sys = FreePhase::without_events(&p, Regime::Interaction, true);
+                black_box(solve_plain(
+                    sys,
+                    &rkf78,
+                    p.end_time,
+                    1e-8,
+                    1e-8,
+                    p.options.h_max,
+                ))
+            })
+        },
+    );
     let s = pitched_state(&p);
     c.bench_function("loads: interaction + Newtonian", |b| {
         b.iter(|| black_box(petal::loads(&p, black_box(&s))))
@@ -69,7 +87,7 @@ fn pieces(c: &mut Criterion) {
     c.bench_function("piece: scoop pressures", |b| {
         b.iter(|| {
             black_box(scoop_pressures(
-                &p.scoop,
+                &p.interaction_surfaces.scoop,
                 &p.flow,
                 black_box(0.05),
                 DetachedShape::Linear,

@@ -85,19 +85,12 @@ pub fn constants_about(
     pivot: Vector3<f64>,
 ) -> Result<AnalyticConstants, AnalyticError> {
     let g = &problem.geometry;
-    let u = &g.underside;
     let pressures = AnalyticPressures::new(
         &problem.flow,
         problem.scoop[0].theta,
         ExpansionLimit::default(),
     )?;
-    let l: AnalyticLoads = pressures.loads(
-        &problem.scoop,
-        u.z1 - u.z0,
-        u.r,
-        &problem.interaction_side_faces,
-        g.half_angle,
-    )?;
+    let l: AnalyticLoads = pressures.loads(&problem.interaction_surfaces)?;
     let o = Vector3::zeros();
     // Outward pitch is rotation about −x (model.md §1.5), so M_t = −M_x.
     let outward = |load: &crate::aero::Load| -load.moved(&o, &pivot).moment.x;

@@ -55,6 +55,32 @@ pub enum ShockBranch {
     Strong,
 }
 
+/// Powers with the exponents of a perfect gas, γ/(γ−1), 1/(γ−1),
+/// (γ+1)/(2(γ−1)) (model.md §2.1).
+trait GasPow {
+    fn gas_pow(self, e: f64) -> Self;
+}
+
+impl GasPow for f64 {
+    /// x^e. For the usual γ (1.4, 5/3, 1.2) these exponents are multiples of
+    /// ½, and an integer power of x or √x is several times cheaper than
+    /// `powf` and as accurate; they are taken so when e is within 1e-9 of
+    /// such a multiple (γ = 1.4 is 1.3999999999999999 in binary).
+    fn gas_pow(self, e: f64) -> f64 {
+        let twice = 2.0 * e;
+        let n = twice.round();
+        if (twice - n).abs() > 1e-9 || n.abs() > 32.0 {
+            return self.powf(e);
+        }
+        let n = n as i32;
+        if n % 2 == 0 {
+            self.powi(n / 2)
+        } else {
+            self.sqrt().powi(n)
+        }
+    }
+}
+
 fn check_gamma(gamma: f64) -> Result<(), GasError> {
     if gamma.is_finite() && gamma > 1.0 {
         Ok(())
@@ -92,19 +118,19 @@ pub fn stagnation_temperature_ratio(mach: f64, gamma: f64) -> Result<f64, GasErr
 
 /// p0/p = (T0/T)^(γ/(γ−1)).
 pub fn stagnation_pressure_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
-    Ok(stagnation_temperature_ratio(mach, gamma)?.powf(gamma / (gamma - 1.0)))
+    Ok(stagnation_temperature_ratio(mach, gamma)?.gas_pow(gamma / (gamma - 1.0)))
 }
 
 /// ρ0/ρ = (T0/T)^(1/(γ−1)).
 pub fn stagnation_density_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
-    Ok(stagnation_temperature_ratio(mach, gamma)?.powf(1.0 / (gamma - 1.0)))
+    Ok(stagnation_temperature_ratio(mach, gamma)?.gas_pow(1.0 / (gamma - 1.0)))
 }
 
 /// A/A* = (1/M) [2/(γ+1) (1 + (γ−1)/2 M²)]^((γ+1)/(2(γ−1))); infinite at M = 0.
 pub fn area_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
     let t0_t = stagnation_temperature_ratio(mach, gamma)?;
     let e = (gamma + 1.0) / (2.0 * (gamma - 1.0));
-    Ok((2.0 * t0_t / (gamma + 1.0)).powf(e) / mach)
+    Ok((2.0 * t0_t / (gamma + 1.0)).gas_pow(e) / mach)
 }
 
 /// A/A* and its derivative d(A/A*)/dM = (A/A*)(M² − 1)/(M (1 + (γ−1)/2 M²)),
@@ -112,7 +138,7 @@ pub fn area_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
 fn area_ratio_and_slope(mach: f64, gamma: f64) -> (f64, f64) {
     let t0_t = 1.0 + 0.5 * (gamma - 1.0) * mach * mach;
     let e = (gamma + 1.0) / (2.0 * (gamma - 1.0));
-    let r = (2.0 * t0_t / (gamma + 1.0)).powf(e) / mach;
+    let r = (2.0 * t0_t / (gamma + 1.0)).gas_pow(e) / mach;
     (r, r * (mach * mach - 1.0) / (mach * t0_t))
 }
 
@@ -201,9 +227,9 @@ pub fn sonic_ratios(gamma: f64) -> Result<SonicRatios, GasError> {
     check_gamma(gamma)?;
     let t = 2.0 / (gamma + 1.0);
     Ok(SonicRatios {
-        pressure: t.powf(gamma / (gamma - 1.0)),
+        pressure: t.gas_pow(gamma / (gamma - 1.0)),
         temperature: t,
-        density: t.powf(1.0 / (gamma - 1.0)),
+        density: t.gas_pow(1.0 / (gamma - 1.0)),
     })
 }
 
@@ -239,7 +265,7 @@ fn normal_jump(mn: f64, gamma: f64) -> ShockJump {
     let t2_t1 = p2_p1 / rho2_rho1;
     let mach2 = (((g - 1.0) * m2 + 2.0) / (2.0 * g * m2 - (g - 1.0))).sqrt();
     // p02/p01 = (ρ2/ρ1)^(γ/(γ−1)) (p1/p2)^(1/(γ−1)).
-    let p02_p01 = rho2_rho1.powf(g / (g - 1.0)) * p2_p1.powf(-1.0 / (g - 1.0));
+    let p02_p01 = rho2_rho1.gas_pow(g / (g - 1.0)) * p2_p1.gas_pow(-1.0 / (g - 1.0));
     ShockJump {
         mach2,
         p2_p1,
@@ -263,8 +289,8 @@ pub fn pitot_pressure_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
     check_supersonic(mach, gamma)?;
     let g = gamma;
     let m2 = mach * mach;
-    let a = (0.5 * (g + 1.0) * m2).powf(g / (g - 1.0));
-    let b = ((g + 1.0) / (2.0 * g * m2 - (g - 1.0))).powf(1.0 / (g - 1.0));
+    let a = (0.5 * (g + 1.0) * m2).gas_pow(g / (g - 1.0));
+    let b = ((g + 1.0) / (2.0 * g * m2 - (g - 1.0))).gas_pow(1.0 / (g - 1.0));
     Ok(a * b)
 }
 
@@ -341,79 +367,137 @@ pub fn oblique_shock(
     gamma: f64,
     branch: ShockBranch,
 ) -> Result<ObliqueShock, GasError> {
-    check_supersonic(mach, gamma)?;
-    oblique_shock_within(
-        mach,
-        deflection,
-        gamma,
-        branch,
-        &max_deflection(mach, gamma)?,
-    )
+    ShockStream::new(mach, gamma)?.shock(deflection, branch)
 }
 
-/// [`oblique_shock`] with the maximum deflection at this Mach number and γ
-/// already known (it depends on neither the deflection nor the branch), for
-/// callers that solve many shocks in the same stream.
-pub fn oblique_shock_within(
-    mach: f64,
-    deflection: f64,
-    gamma: f64,
-    branch: ShockBranch,
-    max: &MaxDeflection,
-) -> Result<ObliqueShock, GasError> {
-    check_supersonic(mach, gamma)?;
-    if !(deflection.is_finite() && deflection >= 0.0) {
-        return Err(GasError::InvalidDeflection { deflection });
-    }
-    if deflection > max.deflection {
-        return Err(GasError::Detached {
+/// Attached oblique shocks in one stream. M and γ are fixed, so the cubic
+/// in x = sin²β, x³ + b x² + c x + d = 0, has coefficients affine in
+/// s = sin²θ (b = b0 + b1 s, c = c0 + c1 s, d = d0 (1 − s)) and a maximum
+/// deflection that are computed once, for callers that solve many shocks in
+/// the same stream (model.md §2.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShockStream {
+    pub mach: f64,
+    pub gamma: f64,
+    pub max: MaxDeflection,
+    b0: f64,
+    b1: f64,
+    c0: f64,
+    c1: f64,
+    d0: f64,
+    /// sin²β at θ_max, where the weak and strong roots merge.
+    x_max: f64,
+    /// sin²μ = 1/M², the Mach wave.
+    x_min: f64,
+}
+
+impl ShockStream {
+    pub fn new(mach: f64, gamma: f64) -> Result<Self, GasError> {
+        check_supersonic(mach, gamma)?;
+        let (g, m2) = (gamma, mach * mach);
+        let max = max_deflection(mach, gamma)?;
+        Ok(Self {
             mach,
-            deflection,
-            max_deflection: max.deflection,
-        });
+            gamma,
+            max,
+            b0: -(m2 + 2.0) / m2,
+            b1: -g,
+            c0: (2.0 * m2 + 1.0) / (m2 * m2),
+            c1: (g + 1.0).powi(2) / 4.0 + (g - 1.0) / m2,
+            d0: -1.0 / (m2 * m2),
+            x_max: max.beta.sin().powi(2),
+            x_min: 1.0 / m2,
+        })
     }
-    let beta = wave_angle(mach, deflection, gamma, branch, max.beta);
-    let mn = (mach * beta.sin()).max(1.0);
-    let normal = normal_jump(mn, gamma);
-    let turned = (beta - deflection).sin();
-    let jump = ShockJump {
-        mach2: if turned > 0.0 {
-            normal.mach2 / turned
-        } else {
-            normal.mach2
-        },
-        ..normal
-    };
-    Ok(ObliqueShock { beta, jump })
+
+    /// The shock turning the stream by `deflection` rad: wave angle and jump.
+    pub fn shock(&self, deflection: f64, branch: ShockBranch) -> Result<ObliqueShock, GasError> {
+        let (sin_d, cos_d) = self.checked(deflection)?.sin_cos();
+        let x = self.sin2_beta(sin_d * sin_d, branch);
+        let normal = normal_jump(self.normal_mach_sq(x).sqrt(), self.gamma);
+        Ok(ObliqueShock {
+            beta: x.sqrt().asin(),
+            jump: ShockJump {
+                mach2: downstream_mach(normal.mach2, x, sin_d, cos_d),
+                ..normal
+            },
+        })
+    }
+
+    /// Only p2/p1 and the downstream Mach number of the same shock: what a
+    /// pressure model needs at every stage, without the wave angle's asin
+    /// and the total-pressure ratio's powers.
+    pub fn pressure_and_mach(
+        &self,
+        deflection: f64,
+        branch: ShockBranch,
+    ) -> Result<(f64, f64), GasError> {
+        let (sin_d, cos_d) = self.checked(deflection)?.sin_cos();
+        let x = self.sin2_beta(sin_d * sin_d, branch);
+        let g = self.gamma;
+        let mn2 = self.normal_mach_sq(x);
+        let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (mn2 - 1.0);
+        let mach2n = (((g - 1.0) * mn2 + 2.0) / (2.0 * g * mn2 - (g - 1.0))).sqrt();
+        Ok((p2_p1, downstream_mach(mach2n, x, sin_d, cos_d)))
+    }
+
+    fn checked(&self, deflection: f64) -> Result<f64, GasError> {
+        if !(deflection.is_finite() && deflection >= 0.0) {
+            return Err(GasError::InvalidDeflection { deflection });
+        }
+        if deflection > self.max.deflection {
+            return Err(GasError::Detached {
+                mach: self.mach,
+                deflection,
+                max_deflection: self.max.deflection,
+            });
+        }
+        Ok(deflection)
+    }
+
+    /// (M sin β)², at least 1.
+    fn normal_mach_sq(&self, x: f64) -> f64 {
+        (self.mach * self.mach * x).max(1.0)
+    }
+
+    /// sin²β of an attached shock at sin²θ = `s2` (θ ≤ θ_max checked).
+    fn sin2_beta(&self, s2: f64, branch: ShockBranch) -> f64 {
+        const THIRD: f64 = 1.0 / 3.0;
+        let b = self.b0 + self.b1 * s2;
+        let c = self.c0 + self.c1 * s2;
+        let d = self.d0 * (1.0 - s2);
+        // Depressed cubic t³ + p t + q = 0 with x = t − b/3.
+        let b3 = b * THIRD;
+        let p = c - b * b3;
+        let q = 2.0 * b3 * b3 * b3 - b3 * c + d;
+        if p >= 0.0 {
+            return self.x_max; // only at a triple root; unreachable for γ > 1
+        }
+        let r = 2.0 * (-p * THIRD).sqrt();
+        // Rounding near θ_max can push the argument just past ±1: the roots merge.
+        let arg = (3.0 * q / (p * r)).clamp(-1.0, 1.0);
+        let phi = arg.acos() * THIRD;
+        let shift = match branch {
+            ShockBranch::Strong => 0.0,
+            ShockBranch::Weak => 2.0 * PI * THIRD,
+        };
+        let x = (r * (phi - shift).cos() - b3).clamp(self.x_min, 1.0);
+        // Keep each branch on its side of the merge despite rounding.
+        match branch {
+            ShockBranch::Weak => x.min(self.x_max),
+            ShockBranch::Strong => x.max(self.x_max),
+        }
+    }
 }
 
-/// The wave angle from the cubic in x = sin²β (attached case only).
-fn wave_angle(mach: f64, theta: f64, gamma: f64, branch: ShockBranch, beta_max: f64) -> f64 {
-    let m2 = mach * mach;
-    let s2 = theta.sin().powi(2);
-    let b = -(m2 + 2.0) / m2 - gamma * s2;
-    let c = (2.0 * m2 + 1.0) / (m2 * m2) + ((gamma + 1.0).powi(2) / 4.0 + (gamma - 1.0) / m2) * s2;
-    let d = -(theta.cos().powi(2)) / (m2 * m2);
-    // Depressed cubic t³ + p t + q = 0 with x = t − b/3.
-    let p = c - b * b / 3.0;
-    let q = 2.0 * b.powi(3) / 27.0 - b * c / 3.0 + d;
-    if p >= 0.0 {
-        return beta_max; // only at a triple root; unreachable for γ > 1
-    }
-    let r = 2.0 * (-p / 3.0).sqrt();
-    // Rounding near θ_max can push the argument just past ±1: the roots merge.
-    let arg = (3.0 * q / (p * r)).clamp(-1.0, 1.0);
-    let phi = arg.acos() / 3.0;
-    let k = match branch {
-        ShockBranch::Strong => 0.0,
-        ShockBranch::Weak => 1.0,
-    };
-    let x = (r * (phi - 2.0 * PI * k / 3.0).cos() - b / 3.0).clamp(1.0 / m2, 1.0);
-    let beta = x.sqrt().asin();
-    // Keep each branch on its side of β_max despite rounding at the merge.
-    match branch {
-        ShockBranch::Weak => beta.min(beta_max),
-        ShockBranch::Strong => beta.max(beta_max),
+/// Full downstream Mach number from the normal component's: M2 = M2n / sin(β − θ),
+/// with sin β = √x (M2n itself if the shock does not turn past the flow).
+fn downstream_mach(mach2_normal: f64, x: f64, sin_d: f64, cos_d: f64) -> f64 {
+    let turned = x.sqrt() * cos_d - (1.0 - x).sqrt() * sin_d;
+    if turned > 0.0 {
+        mach2_normal / turned
+    } else {
+        mach2_normal
     }
 }
 

@@ -173,11 +173,18 @@ fn single_cone_constants_match_eq_46_re_derived() {
         + ri * fzf;
     let m_under = g2 * phi.sin() * ri * li * li;
     let m_sides: f64 = p
-        .interaction_side_faces
+        .interaction_surfaces
+        .side_faces
         .iter()
+        .map(|f| f.face)
         .map(|f| 2.0 * g2 * phi.sin() * f.area * (f.z + li))
         .sum();
-    let a_s: f64 = p.interaction_side_faces.iter().map(|f| f.area).sum();
+    let a_s: f64 = p
+        .interaction_surfaces
+        .side_faces
+        .iter()
+        .map(|f| f.face.area)
+        .sum();
     let f_radial =
         2.0 * phi.sin() * ((ri * li + a_s) * g2 - g0 * (ro * ro - ri * ri) / 2.0 / tf.tan());
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-30);

@@ -275,6 +275,38 @@ proptest! {
     }
 
     #[test]
+    fn lean_shock_route_matches_bisection(m in 1.05f64..20.0, frac in 0.0f64..0.999, g in 1.05f64..1.7) {
+        // The per-stage route (p2/p1 and M2 only) against β found by bisection
+        // and the textbook jump written out here (NACA 1135 eqs. 128, 132).
+        let stream = ShockStream::new(m, g).unwrap();
+        let th = frac * stream.max.deflection;
+        let (p2_p1, mach2) = stream.pressure_and_mach(th, ShockBranch::Weak).unwrap();
+        let b = beta_by_bisection(m, th, g, true);
+        let mn2 = (m * b.sin()).powi(2);
+        let p_ref = (2.0 * g * mn2 - (g - 1.0)) / (g + 1.0);
+        let m2n_ref = (((g - 1.0) * mn2 + 2.0) / (2.0 * g * mn2 - (g - 1.0))).sqrt();
+        let m2_ref = m2n_ref / (b - th).sin();
+        prop_assert!((p2_p1 / p_ref - 1.0).abs() < 1e-6, "{} vs {}", p2_p1, p_ref);
+        prop_assert!((mach2 / m2_ref - 1.0).abs() < 1e-5, "{} vs {}", mach2, m2_ref);
+        // and it is the full route's jump
+        let full = stream.shock(th, ShockBranch::Weak).unwrap().jump;
+        prop_assert!((full.p2_p1 - p2_p1).abs() <= 1e-14 * p2_p1);
+        prop_assert!((full.mach2 - mach2).abs() <= 1e-14 * mach2);
+    }
+
+    #[test]
+    fn pitot_matches_powf_for_any_gamma(m in 1.0f64..30.0, pick in 0usize..5) {
+        // Exponents that are multiples of ½ take integer powers of √x (γ = 1.4,
+        // 5/3, 1.2); the rest powf. Both against eq. 44 written with powf.
+        let g = [1.4, 5.0 / 3.0, 1.2, 1.3, 1.37][pick];
+        let m2 = m * m;
+        let reference = (0.5 * (g + 1.0) * m2).powf(g / (g - 1.0))
+            * ((g + 1.0) / (2.0 * g * m2 - (g - 1.0))).powf(1.0 / (g - 1.0));
+        let got = pitot_pressure_ratio(m, g).unwrap();
+        prop_assert!((got / reference - 1.0).abs() < 1e-13, "g={} M={}: {} vs {}", g, m, got, reference);
+    }
+
+    #[test]
     fn prandtl_meyer_round_trip(m in 1.0f64..50.0, g in 1.05f64..1.7) {
         let nu = prandtl_meyer(m, g).unwrap();
         let back = mach_from_prandtl_meyer(nu, g).unwrap();

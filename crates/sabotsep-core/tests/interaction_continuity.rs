@@ -2,6 +2,7 @@
 //! (model.md §6.4.1): continuous on each side, with the documented jump where
 //! the outer segment's shock detaches.
 
+use proptest::prelude::*;
 use sabotsep_core::aero::interaction::{deflection, scoop_pressures, DetachedShape, ScoopFlow};
 use sabotsep_core::aero::scoop::strip_load;
 use sabotsep_core::aero::Load;
@@ -15,7 +16,8 @@ fn problem() -> Problem {
 }
 
 fn scoop_load(p: &Problem, alpha: f64) -> (Load, ScoopFlow) {
-    let sp = scoop_pressures(&p.scoop, &p.flow, alpha, DetachedShape::Linear).unwrap();
+    let scoop = &p.interaction_surfaces.scoop;
+    let sp = scoop_pressures(scoop, &p.flow, alpha, DetachedShape::Linear).unwrap();
     let mut load = Load::ZERO;
     for (strip, law) in p.scoop.iter().zip(&sp.segments[..sp.count]) {
         load += strip_load(strip, p.geometry.half_angle, law).unwrap();
@@ -55,5 +57,14 @@ fn continuous_on_each_side_with_a_jump_at_detachment() {
             rate < 10.0 * l0.force.norm(),
             "{side:?}: dF/dα = {rate} N/rad"
         );
+    }
+}
+
+proptest! {
+    #[test]
+    fn deflection_is_asin_of_sin(theta in 1e-3f64..3.14, alpha in -1.57f64..1.57) {
+        // The reduction without the round trip against the round trip.
+        let reference = (theta - alpha).sin().asin();
+        prop_assert!((deflection(theta, alpha) - reference).abs() < 1e-14);
     }
 }

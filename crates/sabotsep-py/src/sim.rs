@@ -4,8 +4,8 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sabotsep_core::integrate::{self, Atol, OdeSystem, Options};
-use sabotsep_core::sim::symmetric::{free_scales, rest_state, FreePhase};
+use sabotsep_core::integrate::{self, OdeSystem};
+use sabotsep_core::sim::symmetric::{free_scales, rest_state, solve_plain, FreePhase};
 use sabotsep_core::sim::{self, Outcome, Problem, Regime};
 
 pyo3::create_exception!(
@@ -96,20 +96,8 @@ struct PetalOde {
 }
 
 /// The phase's right-hand side without its events: the same ODE SciPy sees.
-struct Plain<'a>(FreePhase<'a>);
-
-impl OdeSystem for Plain<'_> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), integrate::RhsError> {
-        self.0.rhs(t, y, dydt)
-    }
-}
-
-fn phase(p: &Problem, regime: Regime, on_rod: bool) -> Plain<'_> {
-    Plain(FreePhase::new(p, regime, on_rod))
+fn phase(p: &Problem, regime: Regime, on_rod: bool) -> FreePhase<'_> {
+    FreePhase::without_events(p, regime, on_rod)
 }
 
 #[pymethods]
@@ -184,23 +172,10 @@ impl PetalOde {
         max_step: f64,
     ) -> PyResult<Trace<'py>> {
         let tab = integrate::builtin(method).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let p = &self.problem;
-        let mut y0 = vec![0.0; p.attitude.state_len()];
-        rest_state(p)
-            .pack(p.attitude, &mut y0)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let opts = Options {
-            rtol,
-            atol: Atol::PerComponent(free_scales(p).iter().map(|s| s * atol).collect()),
-            h_max: max_step,
-            blind_guard: integrate::BlindGuard::Off,
-            ..Options::default()
-        };
-        let (regime, on_rod) = (self.regime, self.on_rod);
+        let (p, regime, on_rod) = (&self.problem, self.regime, self.on_rod);
         let sol = py
             .detach(move || {
-                let mut sys = phase(p, regime, on_rod);
-                integrate::solve(&mut sys, &tab, (0.0, t_end), &y0, &opts)
+                solve_plain(phase(p, regime, on_rod), &tab, t_end, rtol, atol, max_step)
             })
             .map_err(|f| PyRuntimeError::new_err(f.error.to_string()))?;
         Ok((array(py, sol.t), array(py, sol.y), sol.n_fevals))

@@ -10,11 +10,12 @@
 use nalgebra::Vector3;
 
 use super::flow::FlowState;
-use super::interaction::{InteractionLoad, InteractionModel, InteractionPose, ScoopFlow};
-use super::scoop::{strip_load, RadialPressure};
+use super::interaction::{
+    InteractionLoad, InteractionModel, InteractionPose, InteractionSurfaces, ScoopFlow,
+};
+use super::scoop::RadialPressure;
 use super::underside::{base_level, ExpansionLimit, UndersideRegime};
 use super::{AeroError, Load};
-use crate::geometry::{ConicalStrip, SideFace};
 
 /// The two constant pressures of paper §4, absolute and gauge.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,38 +67,24 @@ impl AnalyticPressures {
     /// The loads of the constant pressures about O (model.md §10.2): P0 − p∞
     /// on every scoop segment (closed form of §6.1), P2 − p∞ on the underside
     /// band r = R1 and on both sides of each side face.
-    pub fn loads(
-        &self,
-        scoop: &[ConicalStrip],
-        underside_length: f64,
-        underside_radius: f64,
-        side_faces: &[SideFace],
-        phi_o: f64,
-    ) -> Result<AnalyticLoads, AeroError> {
+    pub fn loads(&self, surfaces: &InteractionSurfaces) -> Result<AnalyticLoads, AeroError> {
         let p_scoop = RadialPressure::constant(self.p0 - self.p_ref)?;
         let mut scoop_load = Load::ZERO;
-        for strip in scoop {
-            scoop_load += strip_load(strip, phi_o, &p_scoop)?;
+        for strip in &surfaces.scoop {
+            scoop_load += strip.load(&p_scoop);
         }
         let g2 = self.p2 - self.p_ref;
-        let (s, c) = phi_o.sin_cos();
+        let length = surfaces.underside_length;
         // −∫(P2 − p∞)(−ρ̂) dA over r = R1, z ∈ [−L_u, 0] (model.md §6.4.2).
-        let k = 2.0 * underside_radius * s * g2;
+        let k = surfaces.band_width * g2;
         let underside = Load {
-            force: Vector3::new(0.0, k * underside_length, 0.0),
-            moment: Vector3::new(0.5 * k * underside_length * underside_length, 0.0, 0.0),
+            force: Vector3::new(0.0, k * length, 0.0),
+            moment: Vector3::new(0.5 * k * length * length, 0.0, 0.0),
         };
         let mut sides = Load::ZERO;
-        for face in side_faces {
-            for side in [1.0, -1.0] {
-                let normal = Vector3::new(side * c, -s, 0.0);
-                let centroid = Vector3::new(side * face.r * s, face.r * c, face.z);
-                let force = -g2 * face.area * normal;
-                sides += Load {
-                    force,
-                    moment: centroid.cross(&force),
-                };
-            }
+        for face in &surfaces.side_faces {
+            sides.force += g2 * face.unit.force;
+            sides.moment += g2 * face.unit.moment;
         }
         Ok(AnalyticLoads {
             scoop: scoop_load,
@@ -128,29 +115,16 @@ impl std::ops::Deref for InteractionVariant {
 
 impl InteractionVariant {
     /// The interaction load about O, whichever model is selected.
-    #[allow(clippy::too_many_arguments)]
     pub fn load(
         &self,
-        scoop: &[ConicalStrip],
-        underside_length: f64,
-        underside_radius: f64,
-        side_faces: &[SideFace],
-        phi_o: f64,
+        surfaces: &InteractionSurfaces,
         flow: &FlowState,
         pose: &InteractionPose,
     ) -> Result<InteractionLoad, AeroError> {
         let Some(a) = &self.analytic else {
-            return self.paper.load(
-                scoop,
-                underside_length,
-                underside_radius,
-                side_faces,
-                phi_o,
-                flow,
-                pose,
-            );
+            return self.paper.load(surfaces, flow, pose);
         };
-        let loads = a.loads(scoop, underside_length, underside_radius, side_faces, phi_o)?;
+        let loads = a.loads(surfaces)?;
         Ok(InteractionLoad {
             load: loads.total(),
             scoop_flow: ScoopFlow::Stagnation,

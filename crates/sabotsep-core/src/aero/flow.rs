@@ -32,8 +32,9 @@ pub struct FlowState {
     pub cp_max_modified: f64,
     /// Largest deflection an attached oblique shock turns at M∞, rad.
     pub max_deflection: f64,
-    /// The same with its wave angle (gas::max_deflection).
-    pub max_shock: gas::MaxDeflection,
+    /// Attached oblique shocks in this stream (θ_max and the cubic's
+    /// coefficients prepared).
+    pub shocks: gas::ShockStream,
     /// p*/p0 of the gas: the sonic pressure of a stagnation pressure (§2.1).
     pub sonic_pressure_ratio: f64,
 }
@@ -44,8 +45,8 @@ impl FlowState {
         let mach = velocity / free.speed_of_sound;
         let q = 0.5 * free.density * velocity * velocity;
         let pitot = free.pressure * gas::pitot_pressure_ratio(mach, g)?;
-        let max_shock = gas::max_deflection(mach, g)?;
-        let max_deflection = max_shock.deflection;
+        let shocks = gas::ShockStream::new(mach, g)?;
+        let max_deflection = shocks.max.deflection;
         Ok(Self {
             free,
             velocity,
@@ -54,7 +55,7 @@ impl FlowState {
             pitot,
             cp_max_modified: (pitot - free.pressure) / q,
             max_deflection,
-            max_shock,
+            shocks,
             sonic_pressure_ratio: gas::sonic_ratios(g)?.pressure,
         })
     }

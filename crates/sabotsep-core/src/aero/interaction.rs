@@ -9,13 +9,14 @@
 use nalgebra::Vector3;
 
 use super::flow::FlowState;
-use super::scoop::{strip_load, RadialPressure};
+use super::scoop::{PreparedStrip, RadialPressure};
 use super::underside::{
     CornerExpansion, UndersideInputs, UndersideModel, UndersidePressure, UndersideRegime,
 };
 use super::{AeroError, Load};
 use crate::gas::{self, ShockBranch};
 use crate::geometry::{ConicalStrip, SideFace};
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Pressure over a scoop behind a detached shock (model.md §6.4.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,7 +58,16 @@ pub struct ScoopPressures {
 /// out): the angle between the oncoming flow and the surface in the plane of
 /// symmetry, positive when the flow runs into the face (model.md §6.4.1).
 pub fn deflection(theta: f64, alpha: f64) -> f64 {
-    (theta - alpha).sin().asin()
+    // asin(sin x), reduced without the round trip: x on [−π/2, π/2],
+    // π − x on (π/2, 3π/2] (a face turned past the normal to the flow).
+    let turn = theta - alpha;
+    if turn.abs() <= FRAC_PI_2 {
+        turn
+    } else if turn > FRAC_PI_2 && turn <= 3.0 * FRAC_PI_2 {
+        PI - turn
+    } else {
+        turn.sin().asin()
+    }
 }
 
 /// Stagnation pressure behind a normal shock in a stream of static pressure
@@ -73,7 +83,7 @@ fn stagnation_behind(p: f64, m: f64, gamma: f64) -> Result<f64, AeroError> {
 /// Scoop pressures by the 1-, 2- and 3-segment logic of paper §3.3
 /// (model.md §6.4.1).
 pub fn scoop_pressures(
-    strips: &[ConicalStrip],
+    strips: &[PreparedStrip],
     flow: &FlowState,
     alpha: f64,
     shape: DetachedShape,
@@ -94,7 +104,7 @@ pub fn scoop_pressures(
     };
     let constant = |p: f64| RadialPressure::constant(p - p_inf);
     let whole_detached = || -> Result<ScoopPressures, AeroError> {
-        let law = detached(strips[0].r0, strips[n - 1].r1, flow.pitot)?;
+        let law = detached(strips[0].strip.r0, strips[n - 1].strip.r1, flow.pitot)?;
         Ok(ScoopPressures {
             segments: [law; MAX_SEGMENTS],
             count: n,
@@ -104,7 +114,7 @@ pub fn scoop_pressures(
     };
     match n {
         1 | 2 => {
-            let outer = &strips[n - 1];
+            let outer = &strips[n - 1].strip;
             let delta = deflection(outer.theta, alpha);
             if delta > flow.max_deflection {
                 return whole_detached();
@@ -112,14 +122,8 @@ pub fn scoop_pressures(
             // Attached on the outer segment, or an expansion (δ ≤ 0) which we
             // load at p∞ (model.md §6.4.1).
             let (p_outer, m_outer) = if delta > 0.0 {
-                let shock = gas::oblique_shock_within(
-                    flow.mach,
-                    delta,
-                    g,
-                    ShockBranch::Weak,
-                    &flow.max_shock,
-                )?;
-                (p_inf * shock.jump.p2_p1, shock.jump.mach2)
+                let (p2_p1, mach2) = flow.shocks.pressure_and_mach(delta, ShockBranch::Weak)?;
+                (p_inf * p2_p1, mach2)
             } else {
                 (p_inf, flow.mach)
             };
@@ -127,7 +131,7 @@ pub fn scoop_pressures(
             let outer_law = constant(p_outer)?;
             let mut segments = [outer_law; MAX_SEGMENTS];
             if n == 2 {
-                let inner = &strips[0];
+                let inner = &strips[0].strip;
                 segments[0] = detached(inner.r0, inner.r1, p0_corner)?;
             }
             Ok(ScoopPressures {
@@ -191,54 +195,109 @@ pub struct InteractionLoad {
 /// which keeps the 1-D relations defined), m.
 const MIN_GAP: f64 = 1e-9;
 
-impl InteractionModel {
-    /// Gauge-pressure load of the interaction region about O (model.md §6.4).
-    #[allow(clippy::too_many_arguments)]
-    pub fn load(
-        &self,
+/// The surfaces the interaction model loads, with everything about them
+/// that stays fixed along a trajectory computed once (model.md §6.4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InteractionSurfaces {
+    /// Scoop segments, innermost first.
+    pub scoop: Vec<PreparedStrip>,
+    pub underside_length: f64,
+    /// Underside band radius R1, m.
+    pub underside_radius: f64,
+    pub side_faces: Vec<PreparedSideFace>,
+    pub phi_o: f64,
+    /// 2 R1 sin φo: the underside band's load per unit of ∫p ds.
+    pub band_width: f64,
+}
+
+impl InteractionSurfaces {
+    pub fn new(
         scoop: &[ConicalStrip],
         underside_length: f64,
         underside_radius: f64,
         side_faces: &[SideFace],
         phi_o: f64,
+    ) -> Result<Self, AeroError> {
+        let scoop = scoop
+            .iter()
+            .map(|strip| PreparedStrip::new(strip, phi_o))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            scoop,
+            underside_length,
+            underside_radius,
+            side_faces: side_faces
+                .iter()
+                .map(|f| PreparedSideFace::new(f, underside_length, phi_o))
+                .collect(),
+            phi_o,
+            band_width: 2.0 * underside_radius * phi_o.sin(),
+        })
+    }
+}
+
+/// A side face with its load per unit gauge pressure, both sides summed
+/// (model.md §6.4.3), and the underside station whose pressure it carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedSideFace {
+    pub face: SideFace,
+    /// s = −z, clamped to the underside, m.
+    pub station: f64,
+    /// Load of 1 Pa gauge on the face and its mirror, about O.
+    pub unit: Load,
+}
+
+impl PreparedSideFace {
+    pub fn new(face: &SideFace, underside_length: f64, phi_o: f64) -> Self {
+        let (s, c) = phi_o.sin_cos();
+        let mut unit = Load::ZERO;
+        for side in [1.0, -1.0] {
+            let normal = Vector3::new(side * c, -s, 0.0);
+            let centroid = Vector3::new(side * face.r * s, face.r * c, face.z);
+            let force = -face.area * normal;
+            unit += Load {
+                force,
+                moment: centroid.cross(&force),
+            };
+        }
+        Self {
+            face: *face,
+            station: (-face.z).clamp(0.0, underside_length),
+            unit,
+        }
+    }
+}
+
+impl InteractionModel {
+    /// Gauge-pressure load of the interaction region about O (model.md §6.4).
+    pub fn load(
+        &self,
+        surfaces: &InteractionSurfaces,
         flow: &FlowState,
         pose: &InteractionPose,
     ) -> Result<InteractionLoad, AeroError> {
+        let scoop = &surfaces.scoop;
         let sp = scoop_pressures(scoop, flow, pose.alpha, self.detached)?;
         let mut load = Load::ZERO;
         for (strip, law) in scoop.iter().zip(&sp.segments[..sp.count]) {
-            load += strip_load(strip, phi_o, law)?;
+            load += strip.load(law);
         }
         let inputs = UndersideInputs {
             freestream_mach: flow.mach,
             gamma: flow.free.gamma,
             scoop_stagnation_pressure: sp.corner_stagnation,
-            theta_f_inner: scoop[0].theta,
+            theta_f_inner: scoop[0].strip.theta,
             corner_height: pose.corner_gap.max(MIN_GAP),
             pitch: pose.alpha,
-            length: underside_length,
+            length: surfaces.underside_length,
             inlet_gap: pose.corner_gap.max(MIN_GAP),
             exit_gap: pose.aft_gap.max(MIN_GAP),
         };
         let under = self.underside.solve_with(&inputs, Some(&self.corner))?;
         let p_inf = flow.free.pressure;
-        let underside = underside_load(
-            &under.pressure,
-            p_inf,
-            self.underside_factor,
-            underside_length,
-            underside_radius,
-            phi_o,
-        );
+        let underside = underside_load(&under.pressure, p_inf, self.underside_factor, surfaces);
         load += underside;
-        load += side_face_load(
-            &under.pressure,
-            p_inf,
-            self.underside_factor,
-            underside_length,
-            side_faces,
-            phi_o,
-        );
+        load += side_face_load(&under.pressure, p_inf, self.underside_factor, surfaces);
         Ok(InteractionLoad {
             load,
             scoop_flow: sp.flow,
@@ -255,11 +314,10 @@ pub fn underside_load(
     p: &UndersidePressure,
     p_inf: f64,
     factor: f64,
-    length: f64,
-    radius: f64,
-    phi_o: f64,
+    surfaces: &InteractionSurfaces,
 ) -> Load {
-    let k = 2.0 * radius * phi_o.sin() * factor;
+    let length = surfaces.underside_length;
+    let k = surfaces.band_width * factor;
     let force = p.integral(0.0, length) - p_inf * length;
     let moment = p.first_moment(0.0, length) - p_inf * 0.5 * length * length;
     Load {
@@ -288,24 +346,13 @@ pub fn side_face_load(
     p: &UndersidePressure,
     p_inf: f64,
     factor: f64,
-    length: f64,
-    faces: &[SideFace],
-    phi_o: f64,
+    surfaces: &InteractionSurfaces,
 ) -> Load {
-    let (s, c) = phi_o.sin_cos();
     let mut load = Load::ZERO;
-    for face in faces {
-        let station = (-face.z).clamp(0.0, length);
-        let gauge = factor * (p.pressure_at(station) - p_inf);
-        for side in [1.0, -1.0] {
-            let normal = Vector3::new(side * c, -s, 0.0);
-            let centroid = Vector3::new(side * face.r * s, face.r * c, face.z);
-            let force = -gauge * face.area * normal;
-            load += Load {
-                force,
-                moment: centroid.cross(&force),
-            };
-        }
+    for face in &surfaces.side_faces {
+        let gauge = factor * (p.pressure_at(face.station) - p_inf);
+        load.force += gauge * face.unit.force;
+        load.moment += gauge * face.unit.moment;
     }
     load
 }

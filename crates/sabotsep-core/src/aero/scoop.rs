@@ -133,15 +133,6 @@ impl RadialPressure {
         let [a0, a1, a2] = self.coeffs;
         a0 + r * (a1 + r * a2)
     }
-
-    /// ∫_{r0}^{r1} P(r) r^m dr.
-    fn weighted_integral(&self, m: u32, r0: f64, r1: f64) -> f64 {
-        let mut sum = 0.0;
-        for (k, a) in self.coeffs.iter().enumerate() {
-            sum += a * power_integral(m + k as u32, r0, r1);
-        }
-        sum
-    }
 }
 
 fn check_profile_radii(r_start: f64, r_end: f64) -> Result<(), SurfaceError> {
@@ -161,30 +152,69 @@ pub fn strip_load(
     phi_o: f64,
     pressure: &RadialPressure,
 ) -> Result<Load, SurfaceError> {
-    validate_strip(strip, phi_o)?;
-    let (sin_t, cos_t) = strip.theta.sin_cos();
-    let cot_t = cos_t / sin_t;
-    let s = strip.outward_sign;
-    // Azimuthal integrals of sin φ, cos φ, 1 over [−φo, φo].
-    let (phi_a, phi_b) = (-phi_o, phi_o);
-    let int_sin = phi_a.cos() - phi_b.cos();
-    let int_cos = phi_b.sin() - phi_a.sin();
-    let int_one = phi_b - phi_a;
-    // ∫P r dr and ∫P r² dr.
-    let p_r1 = pressure.weighted_integral(1, strip.r0, strip.r1);
-    let p_r2 = pressure.weighted_integral(2, strip.r0, strip.r1);
-    // Axial station where the cone's meridian meets r = 0: z(r) = ζ − r cot θ.
-    let zeta = strip.z0 + strip.r0 * cot_t;
-    // ∫P r (r sin θ − z cos θ) dr / sin θ = ∫P r² dr / sin²θ − ζ cot θ ∫P r dr.
-    let arm = p_r2 / (sin_t * sin_t) - zeta * cot_t * p_r1;
-    let force = -s
-        * Vector3::new(
-            cot_t * p_r1 * int_sin,
-            cot_t * p_r1 * int_cos,
-            p_r1 * int_one,
-        );
-    let moment = -s * Vector3::new(arm * int_cos, -arm * int_sin, 0.0);
-    Ok(Load { force, moment })
+    Ok(PreparedStrip::new(strip, phi_o)?.load(pressure))
+}
+
+/// A validated strip with the parts of [`strip_load`] that do not depend on
+/// the pressure computed once: the load is linear in the coefficients of
+/// P(r), through ∫P r dr = Σ a_k I_(k+1) and ∫P r² dr = Σ a_k I_(k+2) with
+/// I_n = ∫ r^n dr over the strip (model.md §6.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedStrip {
+    pub strip: ConicalStrip,
+    pub sin_theta: f64,
+    pub cos_theta: f64,
+    /// I_1 … I_4.
+    powers: [f64; 4],
+    /// F per unit ∫P r dr.
+    force_per_pr1: Vector3<f64>,
+    /// The moment's lever: arm = ∫P r² dr / sin²θ − ζ cot θ ∫P r dr.
+    inv_sin2: f64,
+    zeta_cot: f64,
+    /// M per unit arm.
+    moment_per_arm: Vector3<f64>,
+}
+
+impl PreparedStrip {
+    pub fn new(strip: &ConicalStrip, phi_o: f64) -> Result<Self, SurfaceError> {
+        validate_strip(strip, phi_o)?;
+        let (sin_t, cos_t) = strip.theta.sin_cos();
+        let cot_t = cos_t / sin_t;
+        let s = strip.outward_sign;
+        // Azimuthal integrals of sin φ, cos φ, 1 over [−φo, φo].
+        let (phi_a, phi_b) = (-phi_o, phi_o);
+        let int_sin = phi_a.cos() - phi_b.cos();
+        let int_cos = phi_b.sin() - phi_a.sin();
+        let int_one = phi_b - phi_a;
+        // Axial station where the cone's meridian meets r = 0: z(r) = ζ − r cot θ.
+        let zeta = strip.z0 + strip.r0 * cot_t;
+        let powers = [1, 2, 3, 4].map(|n| power_integral(n, strip.r0, strip.r1));
+        Ok(Self {
+            strip: *strip,
+            sin_theta: sin_t,
+            cos_theta: cos_t,
+            powers,
+            force_per_pr1: -s * Vector3::new(cot_t * int_sin, cot_t * int_cos, int_one),
+            inv_sin2: 1.0 / (sin_t * sin_t),
+            zeta_cot: zeta * cot_t,
+            moment_per_arm: -s * Vector3::new(int_cos, -int_sin, 0.0),
+        })
+    }
+
+    /// The load of P(r) about O (the closed form of [`strip_load`]).
+    pub fn load(&self, pressure: &RadialPressure) -> Load {
+        let [a0, a1, a2] = pressure.coeffs;
+        let i = &self.powers;
+        // ∫P r dr and ∫P r² dr.
+        let p_r1 = a0 * i[0] + a1 * i[1] + a2 * i[2];
+        let p_r2 = a0 * i[1] + a1 * i[2] + a2 * i[3];
+        // ∫P r (r sin θ − z cos θ) dr / sin θ = ∫P r² dr / sin²θ − ζ cot θ ∫P r dr.
+        let arm = p_r2 * self.inv_sin2 - self.zeta_cot * p_r1;
+        Load {
+            force: p_r1 * self.force_per_pr1,
+            moment: arm * self.moment_per_arm,
+        }
+    }
 }
 
 #[cfg(test)]

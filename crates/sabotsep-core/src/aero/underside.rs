@@ -173,21 +173,32 @@ pub fn pulse_location(
         mu,
         "0 < mu <= pi/2",
     )?;
-    let sin_ta = (tf - alpha).sin();
-    let (sa, ca) = alpha.sin_cos();
-    let cot_mu = mu.cos() / mu.sin();
+    Ok(pulse_span(
+        delta,
+        tf.sin_cos(),
+        alpha.sin_cos(),
+        mu.cos() / mu.sin(),
+    ))
+}
+
+/// Eq. 10 from the sines and cosines of θf and α and cot μ, inputs already
+/// checked (the closed form of [`pulse_location`]).
+fn pulse_span(
+    delta: f64,
+    (sin_tf, cos_tf): (f64, f64),
+    (sa, ca): (f64, f64),
+    cot_mu: f64,
+) -> Option<PulseSpan> {
+    // sin(θf − α)
+    let sin_ta = sin_tf * ca - cos_tf * sa;
     let spread = ca * cot_mu - sa;
     if sin_ta <= 0.0 || spread <= 0.0 {
-        return Ok(None);
+        return None;
     }
-    let start = -delta * tf.cos() / sin_ta;
-    let end = start + delta * tf.sin() / sin_ta * spread / (sa * cot_mu + ca);
+    let start = -delta * cos_tf / sin_ta;
+    let end = start + delta * sin_tf / sin_ta * spread / (sa * cot_mu + ca);
     // θf = π (a flat underside continuation) leaves a pulse of zero width.
-    if end > start {
-        Ok(Some(PulseSpan { start, end }))
-    } else {
-        Ok(None)
-    }
+    (end > start).then_some(PulseSpan { start, end })
 }
 
 // ---------------------------------------------------------------- pulse magnitude
@@ -278,6 +289,11 @@ impl UndersidePressure {
         let mut m1 = base * 0.5 * (s1 * s1 - s0 * s0);
         if let Some((height, start, end)) = excess {
             let mid = 0.5 * (start + end);
+            if start >= s0 && end <= s1 {
+                // The whole triangle lies inside: its area and first moment.
+                let area = 0.5 * (end - start) * height;
+                return (m0 + area, m1 + area * mid);
+            }
             let tri = |s: f64| self.pressure_at(s) - base;
             for (a, b) in [(start, mid), (mid, end)] {
                 let (x0, x1) = (a.max(s0), b.min(s1));
@@ -410,6 +426,9 @@ pub struct CornerExpansion {
     pub mu: f64,
     /// p_plateau/p1 − 1 of the correlation at M2.
     pub plateau_excess: f64,
+    /// sin θf, cos θf of the inner scoop angle and cot μ, for eq. 10.
+    pub sin_cos_theta_f: (f64, f64),
+    pub cot_mu: f64,
 }
 
 impl CornerExpansion {
@@ -440,13 +459,16 @@ impl UndersideModel {
             freestream_mach,
             self.expansion_limit,
         )?;
+        let mu = gas::mach_angle(unit.mach, gamma)?;
         Ok(CornerExpansion {
             mach: unit.mach,
             pressure_ratio: unit.pressure,
             turning: unit.turning,
             capped: unit.capped,
-            mu: gas::mach_angle(unit.mach, gamma)?,
+            mu,
             plateau_excess: self.plateau.pressure_ratio(unit.mach) - 1.0,
+            sin_cos_theta_f: theta_f_inner.sin_cos(),
+            cot_mu: mu.cos() / mu.sin(),
         })
     }
 
@@ -531,12 +553,13 @@ impl UndersideModel {
             None => self.expansion(inp.theta_f_inner, inp.gamma, inp.freestream_mach)?,
         };
         let base = expansion.base_level(inp.scoop_stagnation_pressure);
-        let pulse = pulse_location(
+        // θf and μ were checked when the expansion was made; δ and α above.
+        let pulse = pulse_span(
             inp.corner_height,
-            inp.theta_f_inner,
-            inp.pitch,
-            expansion.mu,
-        )?;
+            expansion.sin_cos_theta_f,
+            inp.pitch.sin_cos(),
+            expansion.cot_mu,
+        );
         let pressure = match pulse {
             Some(span) => UndersidePressure::Triangular {
                 base: base.pressure,

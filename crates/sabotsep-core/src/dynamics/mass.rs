@@ -71,11 +71,11 @@ impl MassProperties {
 
     /// ω = J⁻¹ h in closed form (model.md §1.4).
     pub fn omega_from_h(&self, h: &Vector3<f64>) -> Vector3<f64> {
-        let det = self.iyy * self.izz - self.iyz * self.iyz;
+        let inv_det = 1.0 / (self.iyy * self.izz - self.iyz * self.iyz);
         Vector3::new(
             h.x / self.ixx,
-            (self.izz * h.y + self.iyz * h.z) / det,
-            (self.iyy * h.z + self.iyz * h.y) / det,
+            (self.izz * h.y + self.iyz * h.z) * inv_det,
+            (self.iyy * h.z + self.iyz * h.y) * inv_det,
         )
     }
 }

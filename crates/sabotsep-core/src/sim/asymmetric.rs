@@ -148,15 +148,9 @@ fn petal_loads(
         corner_gap: gap(Vector3::new(0.0, u.r, u.z1)),
         aft_gap: gap(Vector3::new(0.0, u.r, u.z0)),
     };
-    let interaction = p.interaction.load(
-        &p.scoop,
-        u.z1 - u.z0,
-        u.r,
-        &p.interaction_side_faces,
-        g.half_angle,
-        &p.flow,
-        &pose,
-    )?;
+    let interaction = p
+        .interaction
+        .load(&p.interaction_surfaces, &p.flow, &pose)?;
     let acting = interaction.load.moved(&Vector3::zeros(), &g.cg);
     Ok(RegimeLoads {
         acting,

@@ -28,16 +28,10 @@ impl PetalLoads {
     }
 }
 
-/// Position of O in the rest frame for a body state (the cg sits at `cg`
-/// from O in body axes).
-fn origin(problem: &Problem, s: &BodyState) -> Vector3<f64> {
-    s.position - s.to_inertial(&problem.geometry.cg)
-}
-
 /// Distance from the rod surface of a body point given about O (rest frame,
-/// the rod along z).
+/// the rod along z; the cg sits at `cg` from O in body axes).
 pub fn gap_of(problem: &Problem, s: &BodyState, point_o: &Vector3<f64>) -> f64 {
-    let p = origin(problem, s) + s.to_inertial(point_o);
+    let p = s.position + s.to_inertial(&(point_o - problem.geometry.cg));
     p.x.hypot(p.y) - problem.rod_radius
 }
 
@@ -87,18 +81,14 @@ pub fn interaction_cg(
     s: &BodyState,
 ) -> Result<(InteractionLoad, Load), AeroError> {
     let wind = wind_body(problem, s);
-    let g = &problem.geometry;
-    let u = &g.underside;
     let interaction = problem.interaction.load(
-        &problem.scoop,
-        u.z1 - u.z0,
-        u.r,
-        &problem.interaction_side_faces,
-        g.half_angle,
+        &problem.interaction_surfaces,
         &problem.flow,
         &interaction_pose(problem, s, &wind),
     )?;
-    let moved = interaction.load.moved(&Vector3::zeros(), &g.cg);
+    let moved = interaction
+        .load
+        .moved(&Vector3::zeros(), &problem.geometry.cg);
     Ok((interaction, moved))
 }
 

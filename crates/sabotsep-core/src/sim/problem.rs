@@ -7,13 +7,13 @@ use super::spec::ProblemSpec;
 use crate::aero::analytic_pressures::{AnalyticPressures, InteractionVariant};
 use crate::aero::flow::{FlowState, Freestream};
 use crate::aero::freeflight::FreeFlightSurfaces;
-use crate::aero::interaction::{DetachedShape, InteractionModel};
+use crate::aero::interaction::{DetachedShape, InteractionModel, InteractionSurfaces};
 use crate::aero::newtonian::NewtonianModel;
 use crate::aero::underside::{ChokingJudgement, PlateauCorrelation, UndersideModel};
 use crate::aero::AeroError;
 use crate::dynamics::state::AttitudeForm;
 use crate::dynamics::MassProperties;
-use crate::geometry::{ConicalStrip, GeometryError, PetalGeometry, SideFace};
+use crate::geometry::{ConicalStrip, GeometryError, PetalGeometry};
 use crate::integrate::{
     self, Atol, BlindGuard, Controller, Options, Propagate, Tableau, TableauError,
 };
@@ -83,8 +83,9 @@ pub struct Problem {
     pub interaction: InteractionVariant,
     pub newtonian: NewtonianModel,
     pub free_surfaces: FreeFlightSurfaces,
-    /// Side faces loaded in the interaction region (always the actual ones).
-    pub interaction_side_faces: Vec<SideFace>,
+    /// What the interaction model loads: `scoop`, the underside and the
+    /// side faces (always the actual ones), prepared once.
+    pub interaction_surfaces: InteractionSurfaces,
     /// Aft contact about which the petal pivots while on the rod, about O.
     pub pivot: Vector3<f64>,
     pub attitude: AttitudeForm,
@@ -244,6 +245,15 @@ impl Problem {
                 ))
             }
         };
+        let u = &geometry.underside;
+        let interaction_surfaces = InteractionSurfaces::new(
+            &scoop,
+            u.z1 - u.z0,
+            u.r,
+            &geometry.side_faces,
+            geometry.half_angle,
+        )
+        .map_err(SimError::Aero)?;
         let free_surfaces = FreeFlightSurfaces {
             scoop: scoop.clone(),
             base: geometry.base,
@@ -361,7 +371,7 @@ impl Problem {
             name: spec.name.clone(),
             flow,
             rod_radius,
-            interaction_side_faces: geometry.side_faces.clone(),
+            interaction_surfaces,
             geometry,
             scoop,
             interaction,

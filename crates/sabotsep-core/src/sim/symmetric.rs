@@ -83,6 +83,15 @@ impl<'a> FreePhase<'a> {
         }
     }
 
+    /// The same right-hand side as a plain ODE, without the phase's events:
+    /// what an outside integrator (SciPy, for the benchmark) is handed.
+    pub fn without_events(p: &'a Problem, regime: Regime, on_rod: bool) -> Self {
+        Self {
+            specs: Vec::new(),
+            ..Self::new(p, regime, on_rod)
+        }
+    }
+
     /// The aerodynamic load and, on the rod, the contact's normal force
     /// (model.md §4.4): force in the rest frame, moment about the cg (body).
     fn applied(&self, y: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
@@ -252,6 +261,32 @@ pub fn free_scales(p: &Problem) -> Vec<f64> {
     s.extend(std::iter::repeat_n(1.0, p.attitude.state_len() - 9));
     s.extend([h, h, h]);
     s
+}
+
+/// A phase's ODE (build it `without_events` for the plain ODE) integrated from the rest state to `t_end` without its
+/// events, tolerances as the simulation scales them (`atol` per unit of
+/// `free_scales`): the core's side of the SciPy benchmark.
+pub fn solve_plain(
+    mut sys: FreePhase,
+    tab: &integrate::Tableau,
+    t_end: f64,
+    rtol: f64,
+    atol: f64,
+    h_max: f64,
+) -> Result<Solution, Box<integrate::SolveFailure>> {
+    let p = sys.p;
+    let mut y0 = vec![0.0; p.attitude.state_len()];
+    rest_state(p)
+        .pack(p.attitude, &mut y0)
+        .expect("the state vector has the attitude form's length");
+    let opts = Options {
+        rtol,
+        atol: integrate::Atol::PerComponent(free_scales(p).iter().map(|s| s * atol).collect()),
+        h_max,
+        blind_guard: integrate::BlindGuard::Off,
+        ..Options::default()
+    };
+    integrate::solve(&mut sys, tab, (0.0, t_end), &y0, &opts)
 }
 
 /// Run the symmetric discard of `p`.
