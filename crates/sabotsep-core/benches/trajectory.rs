@@ -77,7 +77,7 @@ fn bench(c: &mut Criterion) {
 criterion_group!(benches, bench);
 
 fn pieces(c: &mut Criterion) {
-    use sabotsep_core::aero::interaction::{scoop_pressures, DetachedShape};
+    use sabotsep_core::aero::interaction::{scoop_pressures, DetachedShape, Pitch};
     use sabotsep_core::aero::underside::UndersideInputs;
     let p = problem();
     let wind = Vector3::new(0.0, 200.0, -2590.0);
@@ -89,7 +89,7 @@ fn pieces(c: &mut Criterion) {
             black_box(scoop_pressures(
                 &p.interaction_surfaces.scoop,
                 &p.flow,
-                black_box(0.05),
+                black_box(&Pitch::new(0.05)),
                 DetachedShape::Linear,
             ))
         })

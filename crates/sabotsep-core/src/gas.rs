@@ -289,9 +289,10 @@ pub fn pitot_pressure_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
     check_supersonic(mach, gamma)?;
     let g = gamma;
     let m2 = mach * mach;
-    let a = (0.5 * (g + 1.0) * m2).gas_pow(g / (g - 1.0));
-    let b = ((g + 1.0) / (2.0 * g * m2 - (g - 1.0))).gas_pow(1.0 / (g - 1.0));
-    Ok(a * b)
+    let a = 0.5 * (g + 1.0) * m2;
+    let b = (g + 1.0) / (2.0 * g * m2 - (g - 1.0));
+    // a^(γ/(γ−1)) b^(1/(γ−1)) = a (a b)^(1/(γ−1)): one power instead of two.
+    Ok(a * (a * b).gas_pow(1.0 / (g - 1.0)))
 }
 
 /// Modified-Newtonian Cp_max = (p02/p∞ − 1)/(γM²/2) (model.md §2.3).
@@ -427,12 +428,14 @@ impl ShockStream {
     /// Only p2/p1 and the downstream Mach number of the same shock: what a
     /// pressure model needs at every stage, without the wave angle's asin
     /// and the total-pressure ratio's powers.
+    /// The deflection comes with its sine and cosine, which the caller has.
     pub fn pressure_and_mach(
         &self,
         deflection: f64,
+        (sin_d, cos_d): (f64, f64),
         branch: ShockBranch,
     ) -> Result<(f64, f64), GasError> {
-        let (sin_d, cos_d) = self.checked(deflection)?.sin_cos();
+        self.checked(deflection)?;
         let x = self.sin2_beta(sin_d * sin_d, branch);
         let g = self.gamma;
         let mn2 = self.normal_mach_sq(x);

@@ -71,7 +71,14 @@ impl OdeSystem for Sliding {
         let f = AttitudeForm::Quaternion;
         let s = BodyState::unpack(f, &y[..13]).map_err(|e| RhsError::new(e.to_string()))?;
         let n_hat = Vector3::y();
-        let n = normal_force(&self.mp, &s, &self.force, &self.moment, &self.c, &n_hat);
+        let n = normal_force(
+            &self.mp,
+            &s,
+            &s.to_body(&self.force),
+            &self.moment,
+            &self.c,
+            &s.to_body(&n_hat),
+        );
         assert!(n > 0.0, "the contact must hold in this test, N = {n}");
         let total_f = self.force + n * n_hat;
         let total_m = self.moment + self.c.cross(&s.to_body(&(n * n_hat)));

@@ -280,7 +280,7 @@ proptest! {
         // and the textbook jump written out here (NACA 1135 eqs. 128, 132).
         let stream = ShockStream::new(m, g).unwrap();
         let th = frac * stream.max.deflection;
-        let (p2_p1, mach2) = stream.pressure_and_mach(th, ShockBranch::Weak).unwrap();
+        let (p2_p1, mach2) = stream.pressure_and_mach(th, th.sin_cos(), ShockBranch::Weak).unwrap();
         let b = beta_by_bisection(m, th, g, true);
         let mn2 = (m * b.sin()).powi(2);
         let p_ref = (2.0 * g * mn2 - (g - 1.0)) / (g + 1.0);

@@ -3,7 +3,9 @@
 //! the outer segment's shock detaches.
 
 use proptest::prelude::*;
-use sabotsep_core::aero::interaction::{deflection, scoop_pressures, DetachedShape, ScoopFlow};
+use sabotsep_core::aero::interaction::{
+    deflection, scoop_pressures, DetachedShape, Pitch, ScoopFlow,
+};
 use sabotsep_core::aero::scoop::strip_load;
 use sabotsep_core::aero::Load;
 use sabotsep_core::sim::{Problem, ProblemSpec};
@@ -17,7 +19,7 @@ fn problem() -> Problem {
 
 fn scoop_load(p: &Problem, alpha: f64) -> (Load, ScoopFlow) {
     let scoop = &p.interaction_surfaces.scoop;
-    let sp = scoop_pressures(scoop, &p.flow, alpha, DetachedShape::Linear).unwrap();
+    let sp = scoop_pressures(scoop, &p.flow, &Pitch::new(alpha), DetachedShape::Linear).unwrap();
     let mut load = Load::ZERO;
     for (strip, law) in p.scoop.iter().zip(&sp.segments[..sp.count]) {
         load += strip_load(strip, p.geometry.half_angle, law).unwrap();
@@ -62,9 +64,11 @@ fn continuous_on_each_side_with_a_jump_at_detachment() {
 
 proptest! {
     #[test]
-    fn deflection_is_asin_of_sin(theta in 1e-3f64..3.14, alpha in -1.57f64..1.57) {
-        // The reduction without the round trip against the round trip.
-        let reference = (theta - alpha).sin().asin();
-        prop_assert!((deflection(theta, alpha) - reference).abs() < 1e-14);
+    fn deflection_is_asin_of_sin(theta in -4.5f64..4.5, alpha in -1.5f64..1.5) {
+        // asin(sin x) is the angle in [−π/2, π/2] with the sine of x (the
+        // round trip itself is ill-conditioned near ±π/2, so test the property).
+        let d = deflection(theta, alpha);
+        prop_assert!(d.abs() <= std::f64::consts::FRAC_PI_2);
+        prop_assert!((d.sin() - (theta - alpha).sin()).abs() < 1e-15);
     }
 }

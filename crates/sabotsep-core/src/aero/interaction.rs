@@ -59,15 +59,26 @@ pub struct ScoopPressures {
 /// symmetry, positive when the flow runs into the face (model.md §6.4.1).
 pub fn deflection(theta: f64, alpha: f64) -> f64 {
     // asin(sin x), reduced without the round trip: x on [−π/2, π/2],
-    // π − x on (π/2, 3π/2] (a face turned past the normal to the flow).
+    // ±π − x beyond (a face turned past the normal to the flow).
     let turn = theta - alpha;
     if turn.abs() <= FRAC_PI_2 {
         turn
     } else if turn > FRAC_PI_2 && turn <= 3.0 * FRAC_PI_2 {
         PI - turn
+    } else if (-3.0 * FRAC_PI_2..-FRAC_PI_2).contains(&turn) {
+        -PI - turn
     } else {
         turn.sin().asin()
     }
+}
+
+/// The deflection at a prepared segment with its sine and cosine, from the
+/// segment's and the pitch's (no trigonometric call): δ = asin(sin(θ − α)),
+/// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)|.
+fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> (f64, f64, f64) {
+    let sin_d = strip.sin_theta * pitch.cos - strip.cos_theta * pitch.sin;
+    let cos_d = (strip.cos_theta * pitch.cos + strip.sin_theta * pitch.sin).abs();
+    (deflection(strip.strip.theta, pitch.angle), sin_d, cos_d)
 }
 
 /// Stagnation pressure behind a normal shock in a stream of static pressure
@@ -85,7 +96,7 @@ fn stagnation_behind(p: f64, m: f64, gamma: f64) -> Result<f64, AeroError> {
 pub fn scoop_pressures(
     strips: &[PreparedStrip],
     flow: &FlowState,
-    alpha: f64,
+    pitch: &Pitch,
     shape: DetachedShape,
 ) -> Result<ScoopPressures, AeroError> {
     let g = flow.free.gamma;
@@ -114,15 +125,16 @@ pub fn scoop_pressures(
     };
     match n {
         1 | 2 => {
-            let outer = &strips[n - 1].strip;
-            let delta = deflection(outer.theta, alpha);
+            let (delta, sin_d, cos_d) = deflection_trig(&strips[n - 1], pitch);
             if delta > flow.max_deflection {
                 return whole_detached();
             }
             // Attached on the outer segment, or an expansion (δ ≤ 0) which we
             // load at p∞ (model.md §6.4.1).
             let (p_outer, m_outer) = if delta > 0.0 {
-                let (p2_p1, mach2) = flow.shocks.pressure_and_mach(delta, ShockBranch::Weak)?;
+                let (p2_p1, mach2) =
+                    flow.shocks
+                        .pressure_and_mach(delta, (sin_d, cos_d), ShockBranch::Weak)?;
                 (p_inf * p2_p1, mach2)
             } else {
                 (p_inf, flow.mach)
@@ -156,11 +168,42 @@ fn gauge(law: RadialPressure, p_inf: f64) -> RadialPressure {
     RadialPressure { coeffs: c }
 }
 
+/// An aerodynamic pitch α (front out positive) with its sine and cosine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pitch {
+    pub angle: f64,
+    pub sin: f64,
+    pub cos: f64,
+}
+
+impl Pitch {
+    pub fn new(angle: f64) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Self { angle, sin, cos }
+    }
+
+    /// The pitch of a wind of body components (·, w_y, w_z):
+    /// α = atan2(w_y, −w_z), its sine and cosine by normalising.
+    pub fn of_wind(wind: &Vector3<f64>) -> Self {
+        // Wind speeds are far from overflow: no need for hypot's care.
+        let norm = (wind.y * wind.y + wind.z * wind.z).sqrt();
+        if norm > 0.0 {
+            Self {
+                angle: wind.y.atan2(-wind.z),
+                sin: wind.y / norm,
+                cos: -wind.z / norm,
+            }
+        } else {
+            Self::new(0.0)
+        }
+    }
+}
+
 /// Where the petal is relative to the rod, as the interaction model needs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InteractionPose {
-    /// Aerodynamic pitch α, front out positive, rad.
-    pub alpha: f64,
+    /// Aerodynamic pitch α, front out positive.
+    pub pitch: Pitch,
     /// Gap between the scoop's inner corner and the rod surface, m.
     pub corner_gap: f64,
     /// Gap between the underside's aft end and the rod surface, m.
@@ -277,7 +320,7 @@ impl InteractionModel {
         pose: &InteractionPose,
     ) -> Result<InteractionLoad, AeroError> {
         let scoop = &surfaces.scoop;
-        let sp = scoop_pressures(scoop, flow, pose.alpha, self.detached)?;
+        let sp = scoop_pressures(scoop, flow, &pose.pitch, self.detached)?;
         let mut load = Load::ZERO;
         for (strip, law) in scoop.iter().zip(&sp.segments[..sp.count]) {
             load += strip.load(law);
@@ -288,7 +331,7 @@ impl InteractionModel {
             scoop_stagnation_pressure: sp.corner_stagnation,
             theta_f_inner: scoop[0].strip.theta,
             corner_height: pose.corner_gap.max(MIN_GAP),
-            pitch: pose.alpha,
+            pitch: pose.pitch.angle,
             length: surfaces.underside_length,
             inlet_gap: pose.corner_gap.max(MIN_GAP),
             exit_gap: pose.aft_gap.max(MIN_GAP),
@@ -318,8 +361,9 @@ pub fn underside_load(
 ) -> Load {
     let length = surfaces.underside_length;
     let k = surfaces.band_width * factor;
-    let force = p.integral(0.0, length) - p_inf * length;
-    let moment = p.first_moment(0.0, length) - p_inf * 0.5 * length * length;
+    let (integral, first_moment) = p.moments(0.0, length);
+    let force = integral - p_inf * length;
+    let moment = first_moment - p_inf * 0.5 * length * length;
     Load {
         force: Vector3::new(0.0, k * force, 0.0),
         moment: Vector3::new(k * moment, 0.0, 0.0),
@@ -355,4 +399,30 @@ pub fn side_face_load(
         load.moment += gauge * face.unit.moment;
     }
     load
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deflection_trig_is_the_sine_and_cosine_of_the_deflection() {
+        for i in 1..40 {
+            let theta = std::f64::consts::PI * f64::from(i) / 40.0;
+            let strip = ConicalStrip {
+                theta,
+                r0: 0.01,
+                r1: 0.02,
+                z0: 0.0,
+                outward_sign: 1.0,
+            };
+            let prepared = PreparedStrip::new(&strip, 0.7).unwrap();
+            for j in -9..=9 {
+                let pitch = Pitch::new(0.17 * f64::from(j));
+                let (d, s, c) = deflection_trig(&prepared, &pitch);
+                let (s_ref, c_ref) = d.sin_cos();
+                assert!((s - s_ref).abs() < 1e-14 && (c - c_ref).abs() < 1e-14);
+            }
+        }
+    }
 }

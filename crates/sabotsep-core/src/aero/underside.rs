@@ -269,9 +269,10 @@ impl UndersidePressure {
         self.moments(s0, s1).1
     }
 
-    /// (∫ p ds, ∫ p s ds) in closed form: the base level over the interval,
-    /// plus the excess over each linear half of the triangle clipped to it.
-    fn moments(&self, s0: f64, s1: f64) -> (f64, f64) {
+    /// (∫ p ds, ∫ p s ds) from s0 to s1 in closed form: the base level over
+    /// the interval, plus the excess over each linear half of the triangle
+    /// clipped to it.
+    pub fn moments(&self, s0: f64, s1: f64) -> (f64, f64) {
         if s1 < s0 {
             let (a, b) = self.moments(s1, s0);
             return (-a, -b);

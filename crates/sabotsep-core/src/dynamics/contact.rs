@@ -24,25 +24,24 @@ fn inverse_inertia(mp: &MassProperties, v: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// The normal force the contact must exert, N (negative: the contact would
-/// have to pull, so it has released). `force_inertial` through the cg,
-/// `moment_body` about the cg, `contact_body` = C − cg in body axes,
-/// `normal_inertial` a unit vector.
+/// have to pull, so it has released). All in body axes: `force_body` through
+/// the cg, `moment_body` about the cg, `contact_body` = C − cg,
+/// `normal_body` a unit vector (the caller has them there already).
 pub fn normal_force(
     mp: &MassProperties,
     state: &BodyState,
-    force_inertial: &Vector3<f64>,
+    force_body: &Vector3<f64>,
     moment_body: &Vector3<f64>,
     contact_body: &Vector3<f64>,
-    normal_inertial: &Vector3<f64>,
+    normal_body: &Vector3<f64>,
 ) -> f64 {
-    let c = contact_body;
-    let n_b = state.to_body(normal_inertial);
+    let (c, n_b) = (contact_body, normal_body);
     let omega = mp.omega_from_h(&state.h_body);
     // Body-axis acceleration of C without the contact force.
-    let a_cg = state.to_body(force_inertial) / mp.mass;
+    let a_cg = force_body / mp.mass;
     let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(&state.h_body)));
     let a_c = a_cg + omega_dot.cross(c) + omega.cross(&omega.cross(c));
     // Acceleration of C per unit normal force.
-    let per_unit = n_b / mp.mass + inverse_inertia(mp, &c.cross(&n_b)).cross(c);
+    let per_unit = n_b / mp.mass + inverse_inertia(mp, &c.cross(n_b)).cross(c);
     -n_b.dot(&a_c) / n_b.dot(&per_unit)
 }

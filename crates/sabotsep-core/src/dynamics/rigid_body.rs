@@ -5,7 +5,7 @@
 use super::attitude::EulerAngles313;
 use super::error::{check_finite, DynamicsError};
 use super::mass::MassProperties;
-use super::state::{unit_quaternion, AttitudeForm};
+use super::state::{quaternion_norm, unit_quaternion, AttitudeForm};
 use nalgebra::Vector3;
 
 /// dy/dt of the state `y` of `form` under a force (inertial components, N,
@@ -36,7 +36,7 @@ pub fn derivative(
             // Validates |q| > 0. The raw q (not q/|q|) enters q̇: q̇ is then
             // orthogonal to q, so |q| is a first integral, and q/|q| follows
             // the exact kinematics whatever |q| has drifted to (model.md §4.2).
-            unit_quaternion(&y[6..10])?;
+            quaternion_norm(&y[6..10])?;
             let (w, v) = (y[6], Vector3::new(y[7], y[8], y[9]));
             let v_dot = 0.5 * (w * omega + v.cross(&omega));
             dydt[6] = -0.5 * v.dot(&omega);

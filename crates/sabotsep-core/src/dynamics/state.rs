@@ -138,10 +138,17 @@ impl BodyState {
 
 /// A unit quaternion from (w, x, y, z) that may have drifted off unit norm.
 pub(crate) fn unit_quaternion(wxyz: &[f64]) -> Result<UnitQuaternion<f64>, DynamicsError> {
+    let norm = quaternion_norm(wxyz)?;
     let q = Quaternion::new(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
-    let norm = q.norm();
-    if !(norm.is_finite() && norm > 0.0) {
-        return Err(DynamicsError::QuaternionNorm { norm });
-    }
     Ok(UnitQuaternion::new_unchecked(q / norm))
+}
+
+/// |q| of (w, x, y, z), which must be finite and positive.
+pub(crate) fn quaternion_norm(wxyz: &[f64]) -> Result<f64, DynamicsError> {
+    let norm = wxyz[..4].iter().map(|v| v * v).sum::<f64>().sqrt();
+    if norm.is_finite() && norm > 0.0 {
+        Ok(norm)
+    } else {
+        Err(DynamicsError::QuaternionNorm { norm })
+    }
 }

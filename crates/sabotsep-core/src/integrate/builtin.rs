@@ -2,6 +2,7 @@
 //! `data/tableaus`, Dormand-Prince 5(4) and Verner 6(5) from `tables/`.
 
 use super::tableau::{Tableau, TableauError};
+use std::sync::OnceLock;
 
 const BUILTIN_JSON: [(&str, &str); 9] = [
     ("rkf12", include_str!("../../data/tableaus/rkf12.json")),
@@ -20,10 +21,19 @@ pub fn builtin_names() -> Vec<&'static str> {
     BUILTIN_JSON.iter().map(|(name, _)| *name).collect()
 }
 
-/// A built-in table by its short name ("rkf78", "dopri54", ...).
+/// A built-in table by its short name ("rkf78", "dopri54", ...). Each is
+/// parsed and validated once per process (parsing costs more than a whole
+/// trajectory), then cloned.
 pub fn builtin(name: &str) -> Result<Tableau, TableauError> {
-    match BUILTIN_JSON.iter().find(|(key, _)| *key == name) {
-        Some((_, json)) => Tableau::from_json_str(json),
+    static PARSED: OnceLock<Vec<Result<Tableau, TableauError>>> = OnceLock::new();
+    let parsed = PARSED.get_or_init(|| {
+        BUILTIN_JSON
+            .iter()
+            .map(|(_, json)| Tableau::from_json_str(json))
+            .collect()
+    });
+    match BUILTIN_JSON.iter().position(|(key, _)| *key == name) {
+        Some(i) => parsed[i].clone(),
         None => Err(TableauError::UnknownBuiltin {
             name: name.to_string(),
             known: builtin_names().join(", "),

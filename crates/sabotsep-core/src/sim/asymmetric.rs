@@ -13,7 +13,7 @@ use super::trajectory::{
     rest_to_inertial, EventRecord, Regime, RodDisturbance, RunLog, Sample, Trajectory,
 };
 use super::Outcome;
-use crate::aero::interaction::{rod_underside_load, InteractionPose};
+use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
 use crate::dynamics::rigid_body::{derivative, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState};
@@ -144,7 +144,7 @@ fn petal_loads(
     let u = &g.underside;
     let gap = |q: Vector3<f64>| rod.gap(&point_of(p, s, &q), p.rod_radius).0;
     let pose = InteractionPose {
-        alpha: wind.y.atan2(-wind.z),
+        pitch: Pitch::of_wind(&wind),
         corner_gap: gap(Vector3::new(0.0, u.r, u.z1)),
         aft_gap: gap(Vector3::new(0.0, u.r, u.z0)),
     };

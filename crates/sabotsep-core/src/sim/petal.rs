@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 
 use super::problem::Problem;
 use super::trajectory::Regime;
-use crate::aero::interaction::{InteractionLoad, InteractionPose};
+use crate::aero::interaction::{InteractionLoad, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
 use crate::dynamics::state::BodyState;
 
@@ -69,7 +69,7 @@ pub fn pitch_outward(s: &BodyState) -> f64 {
 fn interaction_pose(problem: &Problem, s: &BodyState, wind: &Vector3<f64>) -> InteractionPose {
     let u = &problem.geometry.underside;
     InteractionPose {
-        alpha: wind.y.atan2(-wind.z),
+        pitch: Pitch::of_wind(wind),
         corner_gap: gap_of(problem, s, &Vector3::new(0.0, u.r, u.z1)),
         aft_gap: gap_of(problem, s, &Vector3::new(0.0, u.r, u.z0)),
     }

@@ -102,11 +102,12 @@ impl<'a> FreePhase<'a> {
             return Ok((force, load.moment, f64::NAN));
         }
         let (c, n) = contact_geometry(self.p, &body);
+        let n_body = body.to_body(&n);
         let mp = &self.p.geometry.mass_properties;
-        let normal = contact::normal_force(mp, &body, &force, &load.moment, &c, &n);
+        let normal = contact::normal_force(mp, &body, &load.force, &load.moment, &c, &n_body);
         // The rod pushes only: a pulling contact has released.
         let push = normal.max(0.0);
-        let moment = load.moment + c.cross(&body.to_body(&(push * n)));
+        let moment = load.moment + push * c.cross(&n_body);
         Ok((force + push * n, moment, normal))
     }
 
