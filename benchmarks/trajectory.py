@@ -65,9 +65,10 @@ def main() -> None:
     ]
     print(f"hvp_009, rtol {RTOL:g}, atol {ATOL:g} (scaled), t_end {t_end:g} s")
     print(f"max step {max_step:g} s (the case's), no events")
-    print(f"{'':32s} {'time':>10s} {'steps':>6s} {'f-evals':>8s}")
+    print(f"{'':32s} {'time':>10s} {'steps':>6s} {'f-evals':>8s} {'per f-eval':>11s}")
     for name, secs, steps, nfev in rows:
-        print(f"{name:32s} {secs * 1e3:8.3f} ms {steps:6d} {nfev:8d}")
+        per_eval = secs / nfev * 1e6
+        print(f"{name:32s} {secs * 1e3:8.3f} ms {steps:6d} {nfev:8d} {per_eval:8.3f} us")
     print(f"SciPy / core ratio: {t_scipy / t_core:.1f}x")
     print(f"end-state difference, in units of the tolerance: {diff:.2f}")
 

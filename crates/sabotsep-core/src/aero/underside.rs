@@ -295,7 +295,9 @@ impl UndersidePressure {
                 let area = 0.5 * (end - start) * height;
                 return (m0 + area, m1 + area * mid);
             }
-            let tri = |s: f64| self.pressure_at(s) - base;
+            // The excess over the base: height at mid, zero at start and end.
+            let slope = height / (mid - start);
+            let tri = |s: f64| (height - slope * (s - mid).abs()).max(0.0);
             for (a, b) in [(start, mid), (mid, end)] {
                 let (x0, x1) = (a.max(s0), b.min(s1));
                 if x1 > x0 && height != 0.0 {

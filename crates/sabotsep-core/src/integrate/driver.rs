@@ -7,7 +7,7 @@ use super::controller::{Controller, ExponentRule, StepControl};
 use super::dense::hermite_cubic;
 use super::events::{crossed, locate, EventHit};
 use super::norm::{scaled_error, Atol, ErrorNorm};
-use super::stepper::{rk_step, Workspace};
+use super::stepper::{first_non_finite, rk_step, Workspace};
 use super::system::{OdeSystem, RhsError};
 use super::tableau::Tableau;
 
@@ -323,7 +323,7 @@ pub fn solve<S: OdeSystem>(
         return Err(fail(SolveError::Rhs { t, source }, sol));
     }
     sol.n_fevals += 1;
-    if let Some(i) = ws.k[..n].iter().position(|v| !v.is_finite()) {
+    if let Some(i) = first_non_finite(&ws.k[..n]) {
         let error = SolveError::NonFinite {
             t,
             h: 0.0,
@@ -396,7 +396,7 @@ pub fn solve<S: OdeSystem>(
                 }
                 sol.n_fevals += 1;
             }
-            if let Some(i) = ws.f_new.iter().position(|v| !v.is_finite()) {
+            if let Some(i) = first_non_finite(&ws.f_new) {
                 err = f64::INFINITY;
                 worst = i;
             }

@@ -31,6 +31,18 @@ impl Workspace {
     }
 }
 
+/// Index of the first non-finite entry. v·0 is 0 for finite v and NaN for
+/// ±∞ or NaN, so one branch-free sum answers the common case (all finite);
+/// the scan runs only when it is not.
+#[inline]
+pub(crate) fn first_non_finite(v: &[f64]) -> Option<usize> {
+    if v.iter().fold(0.0, |acc, x| acc + x * 0.0) == 0.0 {
+        None
+    } else {
+        v.iter().position(|x| !x.is_finite())
+    }
+}
+
 /// Compute stages 1..s (stage 0 must be in `ws.k[0..n]`), the propagated
 /// solution with weights `w` and the error estimate with weights `e`.
 /// Returns the first non-finite component of a stage, if any (the step is
@@ -65,7 +77,7 @@ pub(crate) fn rk_step<S: OdeSystem>(
         let (_, rest) = ws.k.split_at_mut(i * n);
         let ki = &mut rest[..n];
         sys.rhs(t + ci * h, &ws.y_stage, ki)?;
-        if let Some(m) = ki.iter().position(|v| !v.is_finite()) {
+        if let Some(m) = first_non_finite(ki) {
             return Ok(Some(m));
         }
     }

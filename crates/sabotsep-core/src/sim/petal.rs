@@ -32,7 +32,8 @@ impl PetalLoads {
 /// the rod along z; the cg sits at `cg` from O in body axes).
 pub fn gap_of(problem: &Problem, s: &BodyState, point_o: &Vector3<f64>) -> f64 {
     let p = s.position + s.to_inertial(&(point_o - problem.geometry.cg));
-    p.x.hypot(p.y) - problem.rod_radius
+    // Positions are centimetres: no need for hypot's overflow care.
+    (p.x * p.x + p.y * p.y).sqrt() - problem.rod_radius
 }
 
 /// Smallest gap between the underside and the rod: the underside's meridian
