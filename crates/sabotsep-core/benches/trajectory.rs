@@ -112,5 +112,43 @@ fn pieces(c: &mut Criterion) {
     });
 }
 
-criterion_group!(piece_benches, pieces);
+/// The integrator's own cost on the same schedule (rkf78, 23 steps of the
+/// case's 0.1 ms maximum over 2.25 ms, 13 states) with a trivial f: what a
+/// trajectory costs beyond its stage evaluations.
+fn integrator_alone(c: &mut Criterion) {
+    use sabotsep_core::integrate::{self, BlindGuard, Options, RhsError};
+    struct Linear;
+    impl OdeSystem for Linear {
+        fn dim(&self) -> usize {
+            13
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+            for (d, v) in dy.iter_mut().zip(y) {
+                *d = 1e-3 * v;
+            }
+            Ok(())
+        }
+    }
+    let tab = integrate::builtin("rkf78").expect("built-in tableau");
+    let opts = Options {
+        rtol: 1e-8,
+        h_max: 1e-4,
+        blind_guard: BlindGuard::Off,
+        ..Options::default()
+    };
+    let y0 = vec![1.0; 13];
+    c.bench_function("piece: integrator alone, rkf78, 23 steps", |b| {
+        b.iter(|| {
+            black_box(integrate::solve(
+                &mut Linear,
+                &tab,
+                (0.0, 2.25e-3),
+                &y0,
+                &opts,
+            ))
+        })
+    });
+}
+
+criterion_group!(piece_benches, pieces, integrator_alone);
 criterion_main!(benches, piece_benches);

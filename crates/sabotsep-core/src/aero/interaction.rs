@@ -74,7 +74,7 @@ pub fn deflection(theta: f64, alpha: f64) -> f64 {
 
 /// The deflection at a prepared segment with its sine and cosine, from the
 /// segment's and the pitch's (no trigonometric call): δ = asin(sin(θ − α)),
-/// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)|.
+/// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)| (model.md §6.4.1).
 fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> (f64, f64, f64) {
     let sin_d = strip.sin_theta * pitch.cos - strip.cos_theta * pitch.sin;
     let cos_d = (strip.cos_theta * pitch.cos + strip.sin_theta * pitch.sin).abs();
@@ -183,7 +183,7 @@ impl Pitch {
     }
 
     /// The pitch of a wind of body components (·, w_y, w_z):
-    /// α = atan2(w_y, −w_z), its sine and cosine by normalising.
+    /// α = atan2(w_y, −w_z), its sine and cosine by normalising (model.md §6.4.1).
     pub fn of_wind(wind: &Vector3<f64>) -> Self {
         // Wind speeds are far from overflow: no need for hypot's care.
         let norm = (wind.y * wind.y + wind.z * wind.z).sqrt();
