@@ -9,6 +9,7 @@ pub mod analytic;
 pub mod batch;
 pub mod deck;
 pub mod dynamics;
+mod finite;
 pub mod gas;
 pub mod geometry;
 pub mod integrate;

@@ -3,24 +3,50 @@
 
 use nalgebra::Vector3;
 
-use super::newtonian::{NewtonianFlow, NewtonianModel};
+use super::newtonian::{
+    validate_band, validate_side_face, Azimuths, NewtonianFlow, NewtonianModel,
+};
+use super::scoop::PreparedStrip;
 use super::{AeroError, Load};
 use crate::geometry::{ConicalStrip, CylinderBand, SideFace};
 
-/// The faces a free-flying petal presents, in body axes about O.
+/// The faces a free-flying petal presents, in body axes about O, validated
+/// and prepared once (model.md §6.5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FreeFlightSurfaces {
-    pub scoop: Vec<ConicalStrip>,
-    pub base: ConicalStrip,
-    pub outer: CylinderBand,
-    pub underside: CylinderBand,
+    scoop: Vec<PreparedStrip>,
+    base: PreparedStrip,
+    outer: CylinderBand,
+    underside: CylinderBand,
     /// The actual side faces (modified code) or the plain cylindrical
     /// petal's (original code).
-    pub side_faces: Vec<SideFace>,
-    pub phi_o: f64,
+    side_faces: Vec<SideFace>,
+    azimuths: Azimuths,
 }
 
 impl FreeFlightSurfaces {
+    pub fn new(
+        scoop: &[ConicalStrip],
+        base: &ConicalStrip,
+        outer: &CylinderBand,
+        underside: &CylinderBand,
+        side_faces: &[SideFace],
+        phi_o: f64,
+    ) -> Result<Self, AeroError> {
+        let prepare = |s: &ConicalStrip| PreparedStrip::new(s, phi_o);
+        validate_band(outer)?;
+        validate_band(underside)?;
+        side_faces.iter().try_for_each(validate_side_face)?;
+        Ok(Self {
+            scoop: scoop.iter().map(prepare).collect::<Result<_, _>>()?,
+            base: prepare(base)?,
+            outer: *outer,
+            underside: *underside,
+            side_faces: side_faces.to_vec(),
+            azimuths: Azimuths::new(phi_o)?,
+        })
+    }
+
     /// Newtonian load about O for the air moving at `wind` relative to the
     /// petal (body axes, m/s).
     pub fn load(
@@ -30,13 +56,14 @@ impl FreeFlightSurfaces {
         wind: &Vector3<f64>,
     ) -> Result<Load, AeroError> {
         let flow = NewtonianFlow::new(model, density, *wind)?;
-        let mut load = flow.conical_strip(&self.base, self.phi_o)?;
+        let az = &self.azimuths;
+        let mut load = flow.prepared_strip(&self.base, az);
         for strip in &self.scoop {
-            load += flow.conical_strip(strip, self.phi_o)?;
+            load += flow.prepared_strip(strip, az);
         }
-        load += flow.cylinder_band(&self.outer, self.phi_o)?;
-        load += flow.cylinder_band(&self.underside, self.phi_o)?;
-        load += flow.side_faces(&self.side_faces, self.phi_o)?;
+        load += flow.checked_band(&self.outer, az);
+        load += flow.checked_band(&self.underside, az);
+        load += flow.checked_side_faces(&self.side_faces, az);
         Ok(load)
     }
 }

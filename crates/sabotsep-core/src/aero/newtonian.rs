@@ -15,7 +15,7 @@
 use nalgebra::Vector3;
 use thiserror::Error;
 
-use super::scoop::{validate_half_angle, validate_strip, SurfaceError};
+use super::scoop::{validate_half_angle, PreparedStrip, SurfaceError};
 use super::Load;
 use crate::geometry::{ConicalStrip, CylinderBand, SideFace};
 
@@ -112,43 +112,49 @@ impl NewtonianFlow {
     /// Load on a conical strip (scoop segment or base cone), φ ∈ [−φo, φo]
     /// (model.md §6.2, eqs. 39–43 re-derived).
     pub fn conical_strip(&self, strip: &ConicalStrip, phi_o: f64) -> Result<Load, NewtonianError> {
-        validate_strip(strip, phi_o)?;
-        let (sin_t, cos_t) = strip.theta.sin_cos();
-        let s = strip.outward_sign;
+        let prepared = PreparedStrip::new(strip, phi_o)?;
+        Ok(self.prepared_strip(&prepared, &Azimuths::new(phi_o)?))
+    }
+
+    /// [`conical_strip`](Self::conical_strip) on a strip prepared (validated,
+    /// its trigonometry and power integrals computed) once.
+    pub fn prepared_strip(&self, strip: &PreparedStrip, az: &Azimuths) -> Load {
+        let (sin_t, cos_t) = (strip.sin_theta, strip.cos_theta);
+        let s = strip.strip.outward_sign;
         let v = &self.wind;
         // V·n̂ = a + b sin φ + c cos φ with n̂ = s(cos θ sin φ, cos θ cos φ, sin θ).
-        let j = wetted_arc_moments(s * v.z * sin_t, s * v.x * cos_t, s * v.y * cos_t, phi_o);
-        let r2 = super::scoop::power_integral(1, strip.r0, strip.r1);
-        let r3 = super::scoop::power_integral(2, strip.r0, strip.r1);
-        let zeta = strip.z0 + strip.r0 * cos_t / sin_t;
+        let j = wetted_arc_moments(s * v.z * sin_t, s * v.x * cos_t, s * v.y * cos_t, az);
+        let (r2, r3) = (strip.power(1), strip.power(2));
         // ∫ r (r sin θ − z cos θ) dr = ∫ r (r/sin θ − ζ cos θ) dr.
-        let arm = r3 / sin_t - zeta * cos_t * r2;
+        let arm = r3 / sin_t - strip.zeta * cos_t * r2;
         let f = -self.k * s / sin_t;
-        Ok(Load {
+        Load {
             force: f * Vector3::new(cos_t * r2 * j.sin, cos_t * r2 * j.cos, sin_t * r2 * j.one),
             moment: f * Vector3::new(arm * j.cos, -arm * j.sin, 0.0),
-        })
+        }
     }
 
     /// Load on a cylindrical band (outer surface, normal ρ̂; underside,
     /// normal −ρ̂), φ ∈ [−φo, φo] (model.md §6.2).
     pub fn cylinder_band(&self, band: &CylinderBand, phi_o: f64) -> Result<Load, NewtonianError> {
+        validate_band(band)?;
+        Ok(self.checked_band(band, &Azimuths::new(phi_o)?))
+    }
+
+    /// [`cylinder_band`](Self::cylinder_band) on a band already validated.
+    pub fn checked_band(&self, band: &CylinderBand, az: &Azimuths) -> Load {
         let CylinderBand { r, z0, z1, outward } = *band;
-        if !(r.is_finite() && z0.is_finite() && z1.is_finite() && r > 0.0 && z1 > z0) {
-            return Err(NewtonianError::Cylinder { r, z0, z1 });
-        }
-        validate_half_angle(phi_o)?;
         let sigma = if outward { 1.0 } else { -1.0 };
         // V·n̂ = σ(Vx sin φ + Vy cos φ).
-        let j = wetted_arc_moments(0.0, sigma * self.wind.x, sigma * self.wind.y, phi_o);
+        let j = wetted_arc_moments(0.0, sigma * self.wind.x, sigma * self.wind.y, az);
         let length = z1 - z0;
         let z_moment = 0.5 * (z1 - z0) * (z1 + z0);
         let f = -self.k * sigma * r;
-        Ok(Load {
+        Load {
             force: f * length * Vector3::new(j.sin, j.cos, 0.0),
             // x × n̂ = σ(−z cos φ, z sin φ, 0).
             moment: f * z_moment * Vector3::new(-j.cos, j.sin, 0.0),
-        })
+        }
     }
 
     /// Load on a flat face of area `area`, centroid `centroid` (about O) and
@@ -187,34 +193,86 @@ impl NewtonianFlow {
     /// (cos φo, −sin φo, 0), centroid (r sin φo, r cos φo, z)) and its mirror
     /// at −φo (normal (−cos φo, −sin φo, 0), centroid (−r sin φo, r cos φo, z)).
     pub fn side_faces(&self, faces: &[SideFace], phi_o: f64) -> Result<Load, NewtonianError> {
-        validate_half_angle(phi_o)?;
-        let (sin_o, cos_o) = phi_o.sin_cos();
+        let az = Azimuths::new(phi_o)?;
+        faces.iter().try_for_each(validate_side_face)?;
+        Ok(self.checked_side_faces(faces, &az))
+    }
+
+    /// [`side_faces`](Self::side_faces) on faces already validated.
+    pub fn checked_side_faces(&self, faces: &[SideFace], az: &Azimuths) -> Load {
+        let (sin_o, cos_o) = (az.sin, az.cos);
         let n_plus = Vector3::new(cos_o, -sin_o, 0.0);
         let n_minus = Vector3::new(-cos_o, -sin_o, 0.0);
         let mut total = Load::ZERO;
-        for face in faces {
-            let SideFace { area, z, r } = *face;
-            if !(area.is_finite() && r.is_finite() && z.is_finite() && area >= 0.0 && r >= 0.0) {
-                return Err(NewtonianError::SideFace { area, r, z });
-            }
+        for &SideFace { area, z, r } in faces {
             let c_plus = Vector3::new(r * sin_o, r * cos_o, z);
             let c_minus = Vector3::new(-r * sin_o, r * cos_o, z);
             total += self.flat_face_unchecked(area, &c_plus, &n_plus);
             total += self.flat_face_unchecked(area, &c_minus, &n_minus);
         }
-        Ok(total)
+        total
+    }
+}
+
+/// The azimuth range [−φo, φo] of a petal with the sine and cosine of its
+/// ends, which bound most wetted arcs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Azimuths {
+    pub phi_o: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl Azimuths {
+    pub fn new(phi_o: f64) -> Result<Self, SurfaceError> {
+        validate_half_angle(phi_o)?;
+        let (sin, cos) = phi_o.sin_cos();
+        Ok(Self { phi_o, sin, cos })
+    }
+
+    /// (sin φ, cos φ), without a call at the ends ±φo.
+    fn sin_cos(&self, phi: f64) -> (f64, f64) {
+        if phi == self.phi_o {
+            (self.sin, self.cos)
+        } else if phi == -self.phi_o {
+            (-self.sin, self.cos)
+        } else {
+            phi.sin_cos()
+        }
+    }
+}
+
+/// A cylinder band's geometry: r > 0, z0 < z1, finite.
+pub fn validate_band(band: &CylinderBand) -> Result<(), NewtonianError> {
+    let CylinderBand { r, z0, z1, .. } = *band;
+    if r.is_finite() && z0.is_finite() && z1.is_finite() && r > 0.0 && z1 > z0 {
+        Ok(())
+    } else {
+        Err(NewtonianError::Cylinder { r, z0, z1 })
+    }
+}
+
+/// A side face's geometry: area ≥ 0, r ≥ 0, finite z.
+pub fn validate_side_face(face: &SideFace) -> Result<(), NewtonianError> {
+    let SideFace { area, z, r } = *face;
+    if area.is_finite() && r.is_finite() && z.is_finite() && area >= 0.0 && r >= 0.0 {
+        Ok(())
+    } else {
+        Err(NewtonianError::SideFace { area, r, z })
     }
 }
 
 /// ∫ g² {1, sin φ, cos φ} dφ over {φ ∈ [−φo, φo] : g(φ) < 0} for
 /// g = a + b sin φ + c cos φ (model.md §6.2, "wetted arcs").
-fn wetted_arc_moments(a: f64, b: f64, c: f64, phi_o: f64) -> ArcMoments {
-    let amp = b.hypot(c);
+fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths) -> ArcMoments {
+    let phi_o = az.phi_o;
+    // Air speeds are far from overflow: no need for hypot's care.
+    let amp = (b * b + c * c).sqrt();
     let mut total = ArcMoments::default();
     if amp <= a.abs() {
         // g keeps the sign of a (touching zero at most at one point).
         if a < 0.0 {
-            add_interval(&mut total, a, b, c, -phi_o, phi_o);
+            add_interval(&mut total, a, b, c, -phi_o, phi_o, az);
         }
         return total;
     }
@@ -227,15 +285,15 @@ fn wetted_arc_moments(a: f64, b: f64, c: f64, phi_o: f64) -> ArcMoments {
         let lo = (centre - half_width + shift).max(-phi_o);
         let hi = (centre + half_width + shift).min(phi_o);
         if lo < hi {
-            add_interval(&mut total, a, b, c, lo, hi);
+            add_interval(&mut total, a, b, c, lo, hi, az);
         }
     }
     total
 }
 
-fn add_interval(total: &mut ArcMoments, a: f64, b: f64, c: f64, lo: f64, hi: f64) {
-    let upper = arc_antiderivative(a, b, c, hi);
-    let lower = arc_antiderivative(a, b, c, lo);
+fn add_interval(total: &mut ArcMoments, a: f64, b: f64, c: f64, lo: f64, hi: f64, az: &Azimuths) {
+    let upper = arc_antiderivative(a, b, c, hi, az.sin_cos(hi));
+    let lower = arc_antiderivative(a, b, c, lo, az.sin_cos(lo));
     total.one += upper.one - lower.one;
     total.sin += upper.sin - lower.sin;
     total.cos += upper.cos - lower.cos;
@@ -243,8 +301,7 @@ fn add_interval(total: &mut ArcMoments, a: f64, b: f64, c: f64, lo: f64, hi: f64
 
 /// Antiderivatives of g², g² sin φ, g² cos φ with
 /// g² = a² + b² s² + c² k² + 2ab s + 2ac k + 2bc s k (s = sin φ, k = cos φ).
-fn arc_antiderivative(a: f64, b: f64, c: f64, phi: f64) -> ArcMoments {
-    let (s, k) = phi.sin_cos();
+fn arc_antiderivative(a: f64, b: f64, c: f64, phi: f64, (s, k): (f64, f64)) -> ArcMoments {
     let (s2, k2) = (s * s, k * k);
     let (s3, k3) = (s2 * s, k2 * k);
     let sk = s * k;
@@ -275,8 +332,8 @@ mod tests {
         let h = 1e-5;
         for &phi in &[-2.9, -1.0, 0.0, 0.4, 2.2] {
             let d = |f: fn(&ArcMoments) -> f64| {
-                (f(&arc_antiderivative(a, b, c, phi + h))
-                    - f(&arc_antiderivative(a, b, c, phi - h)))
+                (f(&arc_antiderivative(a, b, c, phi + h, (phi + h).sin_cos()))
+                    - f(&arc_antiderivative(a, b, c, phi - h, (phi - h).sin_cos())))
                     / (2.0 * h)
             };
             let g = a + b * f64::sin(phi) + c * f64::cos(phi);

@@ -166,6 +166,8 @@ pub struct PreparedStrip {
     pub cos_theta: f64,
     /// I_1 … I_4.
     powers: [f64; 4],
+    /// Axial station where the cone's meridian meets r = 0, m.
+    pub zeta: f64,
     /// F per unit ∫P r dr.
     force_per_pr1: Vector3<f64>,
     /// The moment's lever: arm = ∫P r² dr / sin²θ − ζ cot θ ∫P r dr.
@@ -194,11 +196,17 @@ impl PreparedStrip {
             sin_theta: sin_t,
             cos_theta: cos_t,
             powers,
+            zeta,
             force_per_pr1: -s * Vector3::new(cot_t * int_sin, cot_t * int_cos, int_one),
             inv_sin2: 1.0 / (sin_t * sin_t),
             zeta_cot: zeta * cot_t,
             moment_per_arm: -s * Vector3::new(int_cos, -int_sin, 0.0),
         })
+    }
+
+    /// I_n = ∫ r^n dr over the strip, n = 1..4.
+    pub fn power(&self, n: usize) -> f64 {
+        self.powers[n - 1]
     }
 
     /// The load of P(r) about O (the closed form of [`strip_load`]).

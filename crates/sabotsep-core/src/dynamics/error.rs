@@ -1,6 +1,7 @@
 //! Errors of the rigid-body dynamics (model.md §4).
 
 use super::state::AttitudeForm;
+use crate::finite::first_non_finite;
 use thiserror::Error;
 
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -35,7 +36,7 @@ pub enum DynamicsError {
 
 /// Error unless every component of `values` is finite.
 pub(crate) fn check_finite(quantity: &'static str, values: &[f64]) -> Result<(), DynamicsError> {
-    match values.iter().position(|v| !v.is_finite()) {
+    match first_non_finite(values) {
         None => Ok(()),
         Some(index) => Err(DynamicsError::NonFinite {
             quantity,

@@ -140,7 +140,7 @@ impl BodyState {
 pub(crate) fn unit_quaternion(wxyz: &[f64]) -> Result<UnitQuaternion<f64>, DynamicsError> {
     let norm = quaternion_norm(wxyz)?;
     let q = Quaternion::new(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
-    Ok(UnitQuaternion::new_unchecked(q / norm))
+    Ok(UnitQuaternion::new_unchecked(q * (1.0 / norm)))
 }
 
 /// |q| of (w, x, y, z), which must be finite and positive.

@@ -7,9 +7,10 @@ use super::controller::{Controller, ExponentRule, StepControl};
 use super::dense::hermite_cubic;
 use super::events::{crossed, locate, EventHit};
 use super::norm::{scaled_error, Atol, ErrorNorm};
-use super::stepper::{first_non_finite, rk_step, Workspace};
+use super::stepper::{rk_step, Workspace};
 use super::system::{OdeSystem, RhsError};
 use super::tableau::Tableau;
+use crate::finite::first_non_finite;
 
 /// Which of the pair's two solutions is carried forward.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -3,6 +3,7 @@
 
 use super::system::{OdeSystem, RhsError};
 use super::tableau::Tableau;
+use crate::finite::first_non_finite;
 
 /// Stage and solution buffers, allocated once per solve.
 #[derive(Debug, Clone)]
@@ -28,18 +29,6 @@ impl Workspace {
             f_new: vec![0.0; n],
             err: vec![0.0; n],
         }
-    }
-}
-
-/// Index of the first non-finite entry. v·0 is 0 for finite v and NaN for
-/// ±∞ or NaN, so one branch-free sum answers the common case (all finite);
-/// the scan runs only when it is not.
-#[inline]
-pub(crate) fn first_non_finite(v: &[f64]) -> Option<usize> {
-    if v.iter().fold(0.0, |acc, x| acc + x * 0.0) == 0.0 {
-        None
-    } else {
-        v.iter().position(|x| !x.is_finite())
     }
 }
 

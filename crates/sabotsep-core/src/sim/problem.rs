@@ -254,14 +254,15 @@ impl Problem {
             geometry.half_angle,
         )
         .map_err(SimError::Aero)?;
-        let free_surfaces = FreeFlightSurfaces {
-            scoop: scoop.clone(),
-            base: geometry.base,
-            outer: geometry.outer,
-            underside: geometry.underside,
-            side_faces: free_side_faces,
-            phi_o: geometry.half_angle,
-        };
+        let free_surfaces = FreeFlightSurfaces::new(
+            &scoop,
+            &geometry.base,
+            &geometry.outer,
+            &geometry.underside,
+            &free_side_faces,
+            geometry.half_angle,
+        )
+        .map_err(SimError::Aero)?;
         let attitude = match m.attitude.as_str() {
             "quaternion" => AttitudeForm::Quaternion,
             "euler313" => AttitudeForm::Euler313,

@@ -1,0 +1,27 @@
+//! Finiteness of whole vectors, checked at every stage of every trajectory.
+
+/// Index of the first non-finite entry. v·0 is 0 for finite v and NaN for
+/// ±∞ or NaN, so one branch-free sum answers the common case (all finite);
+/// the scan runs only when it is not.
+#[inline]
+pub(crate) fn first_non_finite(v: &[f64]) -> Option<usize> {
+    if v.iter().fold(true, |ok, x| ok & x.is_finite()) {
+        None
+    } else {
+        v.iter().position(|x| !x.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_the_first_non_finite_entry() {
+        assert_eq!(first_non_finite(&[1.0, -2.0, 1e308, 0.0, -0.0]), None);
+        assert_eq!(first_non_finite(&[]), None);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(first_non_finite(&[1.0, 1e308, bad, f64::NAN]), Some(2));
+        }
+    }
+}
