@@ -15,7 +15,10 @@ fn main() {
         col("alpha_deg"),
         col("switch_margin_N"),
     );
-    for i in (0..t.len()).filter(|&i| tr.body[i] == "petal1").step_by(10) {
+    for i in (0..t.len())
+        .filter(|&i| tr.body_of(i) == "petal1")
+        .step_by(10)
+    {
         println!(
             "t={:.5} x={:.3} r={:.5} dr={:.5} alpha={:.3} {} margin={:.2}",
             t[i],

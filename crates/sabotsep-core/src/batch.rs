@@ -270,7 +270,7 @@ fn petal_rows(tr: &Trajectory) -> Vec<(usize, Vec<usize>)> {
             continue;
         };
         let mut rows: Vec<usize> = (0..tr.body.len())
-            .filter(|&i| tr.body[i] == *name)
+            .filter(|&i| tr.body_of(i) == name.as_str())
             .collect();
         rows.sort_by(|&a, &b| t[a].total_cmp(&t[b]));
         out.push((k, rows));
@@ -303,7 +303,7 @@ fn interp(rows: &[usize], x: &[f64], y: &[f64], at: f64) -> f64 {
 fn rod_rows(tr: &Trajectory) -> Vec<usize> {
     let t = tr.column("t_s").unwrap_or(&[]);
     let mut rows: Vec<usize> = (0..tr.body.len())
-        .filter(|&i| tr.body[i] == "rod")
+        .filter(|&i| tr.body_of(i) == "rod")
         .collect();
     rows.sort_by(|&a, &b| t[a].total_cmp(&t[b]));
     rows
@@ -362,7 +362,7 @@ fn rod_disturbance(tr: &Trajectory, velocity: f64) -> (f64, f64, f64) {
         return (f64::NAN, f64::NAN, f64::NAN);
     };
     let last = (0..tr.body.len())
-        .filter(|&i| tr.body[i] == "rod")
+        .filter(|&i| tr.body_of(i) == "rod")
         .max_by(|&a, &b| t[a].total_cmp(&t[b]));
     let Some(i) = last else {
         return (f64::NAN, f64::NAN, f64::NAN);
@@ -431,7 +431,7 @@ fn rod_positions(tr: &Trajectory) -> Vec<(f64, Vector3<f64>)> {
         return Vec::new();
     };
     let mut out: Vec<(f64, Vector3<f64>)> = (0..tr.body.len())
-        .filter(|&i| tr.body[i] == "rod")
+        .filter(|&i| tr.body_of(i) == "rod")
         .map(|i| (t[i], Vector3::new(x[i], y[i], z[i])))
         .collect();
     out.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -19,11 +19,12 @@ fn trajectory(rows: &[(&str, Vec<(&str, f64)>)]) -> Trajectory {
             let v = values.iter().find(|(n, _)| n == name).map_or(0.0, |p| p.1);
             cols[j].push(v);
         }
-        tr.body.push(body.to_string());
-        tr.regime.push("interaction".into());
+        tr.regime.push("interaction");
         if !tr.bodies.iter().any(|b| b == body) {
             tr.bodies.push(body.to_string());
         }
+        tr.body
+            .push(tr.bodies.iter().position(|b| b == body).unwrap());
     }
     tr.columns = COLUMNS.iter().copied().zip(cols).collect();
     tr

@@ -92,11 +92,9 @@ fn run(spec: &ProblemSpec) -> Trajectory {
 fn series(tr: &Trajectory, body: &str, col: &str) -> Vec<(f64, f64)> {
     let t = tr.column("t_s").unwrap();
     let c = tr.column(col).unwrap();
-    tr.body
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| *b == body)
-        .map(|(i, _)| (t[i], c[i]))
+    (0..tr.body.len())
+        .filter(|&i| tr.body_of(i) == body)
+        .map(|i| (t[i], c[i]))
         .collect()
 }
 

@@ -12,7 +12,7 @@ fn last(tr: &Trajectory, body: &str, column: &str) -> f64 {
     let values = tr.column(column).expect("column exists");
     let i = (0..tr.body.len())
         .rev()
-        .find(|&i| tr.body[i] == body)
+        .find(|&i| tr.body_of(i) == body)
         .unwrap();
     values[i]
 }
@@ -57,14 +57,14 @@ fn the_switch_is_located_where_the_margin_crosses_zero() {
     // event) afterwards: the margin there is ~0 against its range.
     let i = (0..t.len())
         .find(|&i| {
-            tr.body[i] == "petal1"
+            tr.body_of(i) == "petal1"
                 && (t[i] - switch.t).abs() < 1e-15
                 && tr.regime[i] == "interaction"
         })
         .or_else(|| {
             (0..t.len())
                 .rev()
-                .find(|&i| tr.body[i] == "petal1" && tr.regime[i] == "interaction")
+                .find(|&i| tr.body_of(i) == "petal1" && tr.regime[i] == "interaction")
         })
         .unwrap();
     let range = margin
@@ -78,7 +78,7 @@ fn the_switch_is_located_where_the_margin_crosses_zero() {
     );
     // Latched: no interaction row after it.
     assert!((0..t.len())
-        .all(|k| tr.body[k] != "petal1" || t[k] <= switch.t || tr.regime[k] == "free_flight"));
+        .all(|k| tr.body_of(k) != "petal1" || t[k] <= switch.t || tr.regime[k] == "free_flight"));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyString};
 use sabotsep_core::integrate::{self, OdeSystem};
 use sabotsep_core::sim::symmetric::{free_scales, rest_state, solve_plain, FreePhase};
 use sabotsep_core::sim::{self, Outcome, Problem, Regime};
@@ -19,12 +19,35 @@ fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
 }
 
+/// A list of names that repeat in runs (a column of long-format rows): one
+/// Python string per run, shared by its rows.
+fn repeated_names<'a, 'py>(
+    py: Python<'py>,
+    names: impl Iterator<Item = &'a str>,
+) -> PyResult<Bound<'py, PyList>> {
+    let mut last: Option<(&str, Bound<'py, PyString>)> = None;
+    let items: Vec<Bound<'py, PyString>> = names
+        .map(|name| match &last {
+            Some((prev, obj)) if *prev == name => obj.clone(),
+            _ => {
+                let obj = PyString::new(py, name);
+                last = Some((name, obj.clone()));
+                obj
+            }
+        })
+        .collect();
+    PyList::new(py, items)
+}
+
 fn outcome_to_dict<'py>(py: Python<'py>, out: Outcome) -> PyResult<Bound<'py, PyDict>> {
     let tr = out.trajectory;
     let d = PyDict::new(py);
     let cols = PyDict::new(py);
-    cols.set_item("body", PyList::new(py, &tr.body)?)?;
-    cols.set_item("regime", PyList::new(py, &tr.regime)?)?;
+    cols.set_item(
+        "body",
+        repeated_names(py, tr.body.iter().map(|&b| tr.bodies[b].as_str()))?,
+    )?;
+    cols.set_item("regime", repeated_names(py, tr.regime.iter().copied())?)?;
     for (name, values) in tr.columns {
         cols.set_item(name, array(py, values))?;
     }

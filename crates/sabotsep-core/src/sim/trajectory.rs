@@ -95,8 +95,9 @@ impl RunLog {
 #[derive(Debug, Clone, Default)]
 pub struct Trajectory {
     pub bodies: Vec<String>,
-    pub body: Vec<String>,
-    pub regime: Vec<String>,
+    /// Each row's body, as an index into `bodies` (`body_of` gives the name).
+    pub body: Vec<usize>,
+    pub regime: Vec<&'static str>,
     pub columns: Vec<(&'static str, Vec<f64>)>,
     pub steps: Vec<StepEntry>,
     pub events: Vec<EventRecord>,
@@ -167,6 +168,14 @@ pub fn rest_to_inertial(psi: f64) -> Matrix3<f64> {
     Rotation3::from_axis_angle(&Vector3::x_axis(), psi).into_inner() * m1
 }
 
+/// "petal1" … "petalN", "rod".
+fn body_names(n: usize) -> Vec<String> {
+    (1..=n)
+        .map(|k| format!("petal{k}"))
+        .chain(["rod".to_string()])
+        .collect()
+}
+
 impl Trajectory {
     /// Long-format rows for `n` petals related by symmetry, plus the rod at
     /// rest (symmetric discard, model.md §7.3).
@@ -175,11 +184,8 @@ impl Trajectory {
             vec![Vec::with_capacity(samples.len() * (n + 1)); COLUMNS.len()];
         let mut body = Vec::new();
         let mut regime = Vec::new();
-        let bodies: Vec<String> = (1..=n)
-            .map(|k| format!("petal{k}"))
-            .chain(["rod".to_string()])
-            .collect();
-        for (k, name) in bodies.iter().enumerate() {
+        let bodies = body_names(n);
+        for k in 0..bodies.len() {
             let rot = rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64);
             let r0 = first_radius(samples, &rot);
             for s in samples {
@@ -194,8 +200,8 @@ impl Trajectory {
                 for (c, v) in cols.iter_mut().zip(row) {
                     c.push(v);
                 }
-                body.push(name.clone());
-                regime.push(if k < n { s.regime.name() } else { "rod" }.to_string());
+                body.push(k);
+                regime.push(if k < n { s.regime.name() } else { "rod" });
             }
         }
         Trajectory {
@@ -221,10 +227,7 @@ impl Trajectory {
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); COLUMNS.len()];
         let mut body = Vec::new();
         let mut regime = Vec::new();
-        let bodies: Vec<String> = (1..=n)
-            .map(|k| format!("petal{k}"))
-            .chain(["rod".to_string()])
-            .collect();
+        let bodies = body_names(n);
         for (k, samples) in petals.iter().enumerate() {
             let rot = rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64);
             let r0 = first_radius(samples, &rot);
@@ -235,8 +238,8 @@ impl Trajectory {
                 {
                     c.push(v);
                 }
-                body.push(bodies[k].clone());
-                regime.push(s.regime.name().to_string());
+                body.push(k);
+                regime.push(s.regime.name());
             }
         }
         // The rod's rows: its state is already in N; r is the cg's distance
@@ -247,8 +250,8 @@ impl Trajectory {
             for (c, v) in cols.iter_mut().zip(row) {
                 c.push(v);
             }
-            body.push("rod".to_string());
-            regime.push("rod".to_string());
+            body.push(n);
+            regime.push("rod");
         }
         Trajectory {
             bodies,
@@ -269,6 +272,11 @@ impl Trajectory {
             n_fevals: log.n_fevals,
             ..self
         }
+    }
+
+    /// The body of a row.
+    pub fn body_of(&self, row: usize) -> &str {
+        &self.bodies[self.body[row]]
     }
 
     pub fn column(&self, name: &str) -> Option<&[f64]> {
