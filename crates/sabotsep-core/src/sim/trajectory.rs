@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::aero::Load;
+use crate::dynamics::attitude::EulerAngles313;
 use crate::dynamics::state::BodyState;
 use crate::integrate::Solution;
 
@@ -180,17 +181,22 @@ impl Trajectory {
     /// Long-format rows for `n` petals related by symmetry, plus the rod at
     /// rest (symmetric discard, model.md §7.3).
     pub fn from_symmetric(samples: &[Sample], n: usize, velocity: f64) -> Self {
-        let mut cols: Vec<Vec<f64>> =
-            vec![Vec::with_capacity(samples.len() * (n + 1)); COLUMNS.len()];
-        let mut body = Vec::new();
-        let mut regime = Vec::new();
+        // (vec![v; n] would clone `v` without its capacity.)
+        let rows = samples.len() * (n + 1);
+        let mut cols: Vec<Vec<f64>> = (0..COLUMNS.len())
+            .map(|_| Vec::with_capacity(rows))
+            .collect();
+        // The rest-frame Euler angles are every petal's: computed once.
+        let euler: Vec<EulerAngles313> = samples.iter().map(|s| s.state.euler313()).collect();
+        let mut body = Vec::with_capacity(rows);
+        let mut regime = Vec::with_capacity(rows);
         let bodies = body_names(n);
         for k in 0..bodies.len() {
             let rot = rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64);
             let r0 = first_radius(samples, &rot);
-            for s in samples {
+            for (s, e) in samples.iter().zip(&euler) {
                 let row = if k < n {
-                    body_row(s, &rot, 0.0, r0, velocity)
+                    body_row(s, e, &rot, 0.0, r0, velocity)
                 } else {
                     let mut z = [0.0; 28];
                     z[0] = s.t;
@@ -232,10 +238,14 @@ impl Trajectory {
             let rot = rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64);
             let r0 = first_radius(samples, &rot);
             for s in samples {
-                for (c, v) in cols
-                    .iter_mut()
-                    .zip(body_row(s, &rot, station, r0, velocity))
-                {
+                for (c, v) in cols.iter_mut().zip(body_row(
+                    s,
+                    &s.state.euler313(),
+                    &rot,
+                    station,
+                    r0,
+                    velocity,
+                )) {
                     c.push(v);
                 }
                 body.push(k);
@@ -246,7 +256,14 @@ impl Trajectory {
         // from the X axis (its transverse displacement), α its axis from X.
         let r0 = first_radius(rod, &Matrix3::identity());
         for s in rod {
-            let row = body_row(s, &Matrix3::identity(), 0.0, r0, velocity);
+            let row = body_row(
+                s,
+                &s.state.euler313(),
+                &Matrix3::identity(),
+                0.0,
+                r0,
+                velocity,
+            );
             for (c, v) in cols.iter_mut().zip(row) {
                 c.push(v);
             }
@@ -290,9 +307,15 @@ impl Trajectory {
 /// One body's row: the sample's state turned into N by `rot` (a petal's rest
 /// frame, or the identity for a body already in N), its origin `station`
 /// forward of N's (model.md §1.2, §7.5). r and v_r are about the X axis.
-fn body_row(s: &Sample, rot: &Matrix3<f64>, station: f64, r0: f64, velocity: f64) -> [f64; 28] {
+fn body_row(
+    s: &Sample,
+    e: &EulerAngles313,
+    rot: &Matrix3<f64>,
+    station: f64,
+    r0: f64,
+    velocity: f64,
+) -> [f64; 28] {
     let st = &s.state;
-    let e = st.euler313();
     let pos = rot * st.position + Vector3::new(station, 0.0, 0.0);
     let vel = rot * st.velocity;
     let force = rot * st.to_inertial(&s.load.force);
