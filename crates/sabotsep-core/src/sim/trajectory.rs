@@ -360,7 +360,7 @@ fn body_row(
 
 /// Distance from the X axis of a point given in N.
 fn transverse(p: &Vector3<f64>) -> f64 {
-    p.y.hypot(p.z)
+    (p.y * p.y + p.z * p.z).sqrt()
 }
 
 /// r(0) of a body's samples: the first cg's distance from the X axis.
