@@ -85,6 +85,20 @@ def test_default_set_gives_asymmetric_problems_with_per_petal_draws():
     assert problem["initial"]["pitch_rates"] == [rows[2]["initial.pitch_rates[0]"], 0, 0, 0]
 
 
+def test_default_set_for_symmetric_discard_draws_the_common_pitch_rate(tmp_path):
+    # Symmetric discard has no per-petal fields to perturb.
+    (only,) = default_perturbations(4, "symmetric")
+    assert only.path == "initial.pitch_rate"
+    out = tmp_path / "mc"
+    argv = ["montecarlo", "hvp_009", "--samples", "3", "--seed", "1", "--out", str(out)]
+    assert main(argv + ["--discard", "symmetric", "--set", "solver.end_time=0.3 ms"]) == 0
+    samples = pd.read_parquet(out / "samples.parquet")
+    assert samples["error"].isna().all(), samples["error"].dropna().tolist()
+    rate = load_case("hvp_009").initial.pitch_rate.to("rad/s").magnitude
+    drawn = samples["initial.pitch_rate"]
+    assert ((drawn >= rate) & (drawn <= rate + 40.0)).all() and drawn.nunique() == 3
+
+
 def test_default_asymmetric_samples_run_and_disturb_the_rod(tmp_path):
     out = tmp_path / "mc"
     argv = ["montecarlo", "hvp_009", "--samples", "4", "--seed", "1", "--out", str(out)]

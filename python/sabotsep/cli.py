@@ -471,7 +471,7 @@ def command_montecarlo(args: argparse.Namespace) -> int:
     perturbations = (
         mc.load_perturbations(args.perturb)
         if args.perturb
-        else mc.default_perturbations(case.petal.petal_count())
+        else mc.default_perturbations(case.petal.petal_count(), args.discard)
     )
     patcher = CasePatcher(mc.monte_carlo_case(case, args.discard))
     rows = mc.sample_rows(perturbations, patcher, args.seed, args.samples)

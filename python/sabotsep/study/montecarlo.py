@@ -106,8 +106,18 @@ def sample_rows(
     return rows
 
 
-def default_perturbations(petals: int) -> list[Perturbation]:
-    """Release asymmetries: time offsets of petals 2..n, petal 1's pitch rate."""
+def default_perturbations(petals: int, discard: str = "asymmetric") -> list[Perturbation]:
+    """Release asymmetries: time offsets of petals 2..n, petal 1's pitch rate.
+    Symmetric discard has no per-petal quantities: there the petals' common
+    pitch rate is drawn on the same outward spread."""
+    if discard != "asymmetric":
+        return [
+            Perturbation(
+                "initial.pitch_rate",
+                "uniform",
+                {"above": f"{DEFAULT_PITCH_RATE_SPREAD_RAD_S} rad/s"},
+            )
+        ]
     out = [
         Perturbation(
             "initial.pitch_rates[0]",
