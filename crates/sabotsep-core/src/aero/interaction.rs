@@ -406,6 +406,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn pitch_of_a_wind_is_its_angle_with_that_angle_s_sine_and_cosine() {
+        for (wy, wz) in [(0.0, -2600.0), (150.0, -2590.0), (-40.0, -1.0), (3.0, 2.0)] {
+            let p = Pitch::of_wind(&Vector3::new(7.0, wy, wz));
+            let r = Pitch::new(f64::atan2(wy, -wz));
+            assert_eq!(p.angle, r.angle);
+            assert!((p.sin - r.sin).abs() < 1e-15 && (p.cos - r.cos).abs() < 1e-15);
+        }
+        assert_eq!(
+            Pitch::of_wind(&Vector3::new(1.0, 0.0, 0.0)),
+            Pitch::new(0.0)
+        );
+    }
+
+    #[test]
     fn deflection_trig_is_the_sine_and_cosine_of_the_deflection() {
         for i in 1..40 {
             let theta = std::f64::consts::PI * f64::from(i) / 40.0;
