@@ -242,3 +242,79 @@ fn terminal_event_state_has_the_steps_accuracy_not_the_cubics() {
     );
     assert_eq!(sol.y_last().unwrap()[0], sol.events[0].y[0]);
 }
+
+/// y' = (1, 2t): exact under any Runge-Kutta step. An event on t² = 0.36 is
+/// terminal; the right-hand side turns non-finite at one chosen call, which
+/// falls inside the second refinement step of the terminal event.
+struct FailsOnCall {
+    calls: usize,
+    bad_call: usize,
+}
+
+const AT_0_6: [EventSpec; 1] = [EventSpec {
+    name: "t_sq",
+    direction: Direction::Rising,
+    terminal: true,
+}];
+
+impl sabotsep_core::integrate::OdeSystem for FailsOnCall {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(
+        &mut self,
+        t: f64,
+        _y: &[f64],
+        dy: &mut [f64],
+    ) -> Result<(), sabotsep_core::integrate::RhsError> {
+        self.calls += 1;
+        dy[0] = if self.calls == self.bad_call {
+            f64::NAN
+        } else {
+            1.0
+        };
+        dy[1] = 2.0 * t;
+        Ok(())
+    }
+    fn event_specs(&self) -> &[EventSpec] {
+        &AT_0_6
+    }
+    fn events(&mut self, t: f64, _y: &[f64], g: &mut [f64]) {
+        g[0] = t * t - 0.36;
+    }
+}
+
+#[test]
+fn failed_refinement_keeps_the_steps_own_cubic() {
+    // One step of h = 1 over [0, 1]: calls 1 (f(0)) + 6 stages + f(1) = 8;
+    // the refinement's first step is calls 9..14, its second starts at 15.
+    let tab = builtin("rkf45").unwrap();
+    let opts = Options {
+        h0: Some(1.0),
+        ..tight(1e-6)
+    };
+    let mut sys = FailsOnCall {
+        calls: 0,
+        bad_call: 15,
+    };
+    let sol = solve(&mut sys, &tab, (0.0, 1.0), &[0.0, 0.0], &opts).unwrap();
+    assert_eq!(sol.status, Status::Terminated { event: 0 });
+    let hit = &sol.events[0];
+    assert!(sys.calls >= 15, "the refinement reached the failing call");
+    // The cubic through y(0) = (0, 0), y(1) = (1, 1) with the exact slopes is
+    // exact here (y1 = t²): the event state is (t, t²) at the cubic's root.
+    assert!((hit.t - 0.6).abs() < 1e-9, "t = {}", hit.t);
+    assert!(
+        (hit.y[0] - hit.t).abs() < 1e-12,
+        "y0 = {} at t = {}",
+        hit.y[0],
+        hit.t
+    );
+    assert!(
+        (hit.y[1] - hit.t * hit.t).abs() < 1e-12,
+        "y1 = {}",
+        hit.y[1]
+    );
+    let last = &sol.y[sol.y.len() - 2..];
+    assert_eq!(last, hit.y.as_slice());
+}

@@ -507,7 +507,7 @@ pub fn solve<S: OdeSystem>(
                 next_eval += 1;
             }
         }
-        if let Some((i, ts)) = stop {
+        if let Some((i, _)) = stop {
             // model.md §3.5: re-locate the terminal event with real RK steps
             // from t so the state a caller restarts from has the method's
             // accuracy, not the cubic's.
@@ -520,27 +520,19 @@ pub fn solve<S: OdeSystem>(
                 }
             };
             sol.n_fevals += evals;
-            let y_ev = match t_ev {
-                Some(_) => ws.y_new.clone(),
-                None => {
-                    let theta = (ts - t) / hs;
-                    hermite_cubic(
-                        theta,
-                        hs,
-                        &y,
-                        &ws.k[..n],
-                        &ws.y_new,
-                        &ws.f_new,
-                        &mut y_dense,
-                    );
-                    y_dense.clone()
-                }
-            };
-            let t_ev = t_ev.unwrap_or(ts);
-            if let Some(hit) = sol.events.iter_mut().rev().find(|h| h.index == i) {
+            // The refinement's steps overwrite the step's end values, so a
+            // failed refinement keeps the hit as the cubic located it above.
+            let hit = sol
+                .events
+                .iter_mut()
+                .rev()
+                .find(|h| h.index == i)
+                .expect("a terminal event is recorded before it stops the run");
+            if let Some(t_ev) = t_ev {
                 hit.t = t_ev;
-                hit.y.copy_from_slice(&y_ev);
+                hit.y.copy_from_slice(&ws.y_new);
             }
+            let (t_ev, y_ev) = (hit.t, hit.y.clone());
             if t_eval.is_none() {
                 sol.push(t_ev, &y_ev);
             }
