@@ -4,7 +4,6 @@
 use thiserror::Error;
 
 use super::controller::{Controller, ExponentRule, StepControl};
-use super::dense::hermite_cubic;
 use super::events::{crossed, locate, EventHit};
 use super::norm::{scaled_error, Atol, ErrorNorm};
 use super::stepper::{rk_step, Workspace};
@@ -445,17 +444,12 @@ pub fn solve<S: OdeSystem>(
                 if !crossed(spec.direction, g_old[i], g_new[i]) {
                     continue;
                 }
-                let root = {
-                    let (y_old, f_old) = (&y, &ws.k[..n]);
-                    let (y1, f1) = (&ws.y_new, &ws.f_new);
-                    let mut g_at = |tt: f64| {
-                        let theta = (tt - t) / hs;
-                        hermite_cubic(theta, hs, y_old, f_old, y1, f1, &mut y_dense);
-                        sys.events(tt, &y_dense, &mut g_tmp);
-                        g_tmp[i]
-                    };
-                    locate(&mut g_at, t, t_new, g_old[i], g_new[i], tol)
+                let mut g_at = |tt: f64| {
+                    ws.dense(t, hs, &y, tt, &mut y_dense);
+                    sys.events(tt, &y_dense, &mut g_tmp);
+                    g_tmp[i]
                 };
+                let root = locate(&mut g_at, t, t_new, g_old[i], g_new[i], tol);
                 hits.push((root, i));
             }
             hits.sort_by(|a, b| ((a.0 - b.0) * dir).total_cmp(&0.0));
@@ -465,15 +459,7 @@ pub fn solve<S: OdeSystem>(
                         break;
                     }
                 }
-                hermite_cubic(
-                    (tr - t) / hs,
-                    hs,
-                    &y,
-                    &ws.k[..n],
-                    &ws.y_new,
-                    &ws.f_new,
-                    &mut y_dense,
-                );
+                ws.dense(t, hs, &y, tr, &mut y_dense);
                 sol.events.push(EventHit {
                     index: i,
                     t: tr,
@@ -492,16 +478,7 @@ pub fn solve<S: OdeSystem>(
                 if tt == t_new {
                     sol.push(tt, &ws.y_new);
                 } else {
-                    let theta = (tt - t) / hs;
-                    hermite_cubic(
-                        theta,
-                        hs,
-                        &y,
-                        &ws.k[..n],
-                        &ws.y_new,
-                        &ws.f_new,
-                        &mut y_dense,
-                    );
+                    ws.dense(t, hs, &y, tt, &mut y_dense);
                     sol.push(tt, &y_dense);
                 }
                 next_eval += 1;

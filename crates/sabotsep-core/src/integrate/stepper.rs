@@ -1,6 +1,7 @@
 //! One explicit Runge-Kutta step with preallocated buffers (model.md §3.1,
 //! eqs. 23-27).
 
+use super::dense::hermite_cubic;
 use super::system::{OdeSystem, RhsError};
 use super::tableau::Tableau;
 use crate::finite::first_non_finite;
@@ -20,6 +21,21 @@ pub(crate) struct Workspace {
 }
 
 impl Workspace {
+    /// The step's dense output (model.md §3.5) at `tt`, for the step of
+    /// signed size `hs` from (t, y) whose end values this workspace holds.
+    pub(crate) fn dense(&self, t: f64, hs: f64, y: &[f64], tt: f64, out: &mut [f64]) {
+        let theta = (tt - t) / hs;
+        hermite_cubic(
+            theta,
+            hs,
+            y,
+            &self.k[..self.n],
+            &self.y_new,
+            &self.f_new,
+            out,
+        );
+    }
+
     pub(crate) fn new(stages: usize, n: usize) -> Self {
         Self {
             n,
