@@ -11,10 +11,11 @@ use nalgebra::Vector3;
 
 use super::flow::FlowState;
 use super::interaction::{
-    InteractionLoad, InteractionModel, InteractionPose, InteractionSurfaces, ScoopFlow,
+    side_face_load, InteractionLoad, InteractionModel, InteractionPose, InteractionSurfaces,
+    ScoopFlow,
 };
 use super::scoop::RadialPressure;
-use super::underside::{base_level, ExpansionLimit, UndersideRegime};
+use super::underside::{base_level, ExpansionLimit, UndersidePressure, UndersideRegime};
 use super::{AeroError, Load};
 
 /// The two constant pressures of paper §4, absolute and gauge.
@@ -81,15 +82,11 @@ impl AnalyticPressures {
             force: Vector3::new(0.0, k * length, 0.0),
             moment: Vector3::new(0.5 * k * length * length, 0.0, 0.0),
         };
-        let mut sides = Load::ZERO;
-        for face in &surfaces.side_faces {
-            sides.force += g2 * face.unit.force;
-            sides.moment += g2 * face.unit.moment;
-        }
+        let uniform = UndersidePressure::Uniform { pressure: self.p2 };
         Ok(AnalyticLoads {
             scoop: scoop_load,
             underside,
-            side_faces: sides,
+            side_faces: side_face_load(&uniform, self.p_ref, 1.0, surfaces),
         })
     }
 }
