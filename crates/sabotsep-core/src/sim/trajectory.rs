@@ -169,6 +169,44 @@ pub fn rest_to_inertial(psi: f64) -> Matrix3<f64> {
     Rotation3::from_axis_angle(&Vector3::x_axis(), psi).into_inner() * m1
 }
 
+/// Long-format rows as they are built, one column per name of `COLUMNS`.
+struct Rows {
+    cols: Vec<Vec<f64>>,
+    body: Vec<usize>,
+    regime: Vec<&'static str>,
+}
+
+impl Rows {
+    fn with_capacity(rows: usize) -> Self {
+        Self {
+            // (vec![v; n] would clone `v` without its capacity.)
+            cols: (0..COLUMNS.len())
+                .map(|_| Vec::with_capacity(rows))
+                .collect(),
+            body: Vec::with_capacity(rows),
+            regime: Vec::with_capacity(rows),
+        }
+    }
+
+    fn push(&mut self, body: usize, regime: &'static str, row: [f64; 28]) {
+        for (c, v) in self.cols.iter_mut().zip(row) {
+            c.push(v);
+        }
+        self.body.push(body);
+        self.regime.push(regime);
+    }
+
+    fn into_trajectory(self, bodies: Vec<String>) -> Trajectory {
+        Trajectory {
+            bodies,
+            body: self.body,
+            regime: self.regime,
+            columns: COLUMNS.iter().copied().zip(self.cols).collect(),
+            ..Trajectory::default()
+        }
+    }
+}
+
 /// "petal1" … "petalN", "rod".
 fn body_names(n: usize) -> Vec<String> {
     (1..=n)
@@ -181,42 +219,23 @@ impl Trajectory {
     /// Long-format rows for `n` petals related by symmetry, plus the rod at
     /// rest (symmetric discard, model.md §7.3).
     pub fn from_symmetric(samples: &[Sample], n: usize, velocity: f64) -> Self {
-        // (vec![v; n] would clone `v` without its capacity.)
-        let rows = samples.len() * (n + 1);
-        let mut cols: Vec<Vec<f64>> = (0..COLUMNS.len())
-            .map(|_| Vec::with_capacity(rows))
-            .collect();
+        let mut rows = Rows::with_capacity(samples.len() * (n + 1));
         // The rest-frame Euler angles are every petal's: computed once.
         let euler: Vec<EulerAngles313> = samples.iter().map(|s| s.state.euler313()).collect();
-        let mut body = Vec::with_capacity(rows);
-        let mut regime = Vec::with_capacity(rows);
-        let bodies = body_names(n);
-        for k in 0..bodies.len() {
+        for k in 0..n {
             let rot = rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64);
             let r0 = first_radius(samples, &rot);
             for (s, e) in samples.iter().zip(&euler) {
-                let row = if k < n {
-                    body_row(s, e, &rot, 0.0, r0, velocity)
-                } else {
-                    let mut z = [0.0; 28];
-                    z[0] = s.t;
-                    z[1] = velocity * s.t;
-                    z
-                };
-                for (c, v) in cols.iter_mut().zip(row) {
-                    c.push(v);
-                }
-                body.push(k);
-                regime.push(if k < n { s.regime.name() } else { "rod" });
+                rows.push(k, s.regime.name(), body_row(s, e, &rot, 0.0, r0, velocity));
             }
         }
-        Trajectory {
-            bodies,
-            body,
-            regime,
-            columns: COLUMNS.iter().copied().zip(cols).collect(),
-            ..Trajectory::default()
+        for s in samples {
+            let mut z = [0.0; 28];
+            z[0] = s.t;
+            z[1] = velocity * s.t;
+            rows.push(n, "rod", z);
         }
+        rows.into_trajectory(body_names(n))
     }
 
     /// Long-format rows for independent bodies (asymmetric discard, model.md
@@ -230,53 +249,24 @@ impl Trajectory {
         velocity: f64,
     ) -> Self {
         let n = petals.len();
-        let mut cols: Vec<Vec<f64>> = vec![Vec::new(); COLUMNS.len()];
-        let mut body = Vec::new();
-        let mut regime = Vec::new();
-        let bodies = body_names(n);
+        let mut rows = Rows::with_capacity(petals.iter().map(Vec::len).sum::<usize>() + rod.len());
         for (k, samples) in petals.iter().enumerate() {
             let rot = rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64);
             let r0 = first_radius(samples, &rot);
             for s in samples {
-                for (c, v) in cols.iter_mut().zip(body_row(
-                    s,
-                    &s.state.euler313(),
-                    &rot,
-                    station,
-                    r0,
-                    velocity,
-                )) {
-                    c.push(v);
-                }
-                body.push(k);
-                regime.push(s.regime.name());
+                let row = body_row(s, &s.state.euler313(), &rot, station, r0, velocity);
+                rows.push(k, s.regime.name(), row);
             }
         }
         // The rod's rows: its state is already in N; r is the cg's distance
         // from the X axis (its transverse displacement), α its axis from X.
-        let r0 = first_radius(rod, &Matrix3::identity());
+        let identity = Matrix3::identity();
+        let r0 = first_radius(rod, &identity);
         for s in rod {
-            let row = body_row(
-                s,
-                &s.state.euler313(),
-                &Matrix3::identity(),
-                0.0,
-                r0,
-                velocity,
-            );
-            for (c, v) in cols.iter_mut().zip(row) {
-                c.push(v);
-            }
-            body.push(n);
-            regime.push("rod");
+            let row = body_row(s, &s.state.euler313(), &identity, 0.0, r0, velocity);
+            rows.push(n, "rod", row);
         }
-        Trajectory {
-            bodies,
-            body,
-            regime,
-            columns: COLUMNS.iter().copied().zip(cols).collect(),
-            ..Trajectory::default()
-        }
+        rows.into_trajectory(body_names(n))
     }
 
     /// This trajectory with the run's step log, events and counts.
