@@ -23,7 +23,6 @@ from sabotsep.case import Case, load_case
 from sabotsep.measurements import Measurements
 
 MODELS = ("modified", "original", "analytic")
-M_PER_FOOT = 0.3048  # exact
 STYLE = {"modified": "tab:blue", "original": "tab:orange", "analytic": "tab:green"}
 
 
@@ -129,12 +128,9 @@ def compare(
 
 
 def comparison_figure(cmp: Comparison) -> Any:
-    import matplotlib
+    from sabotsep.plotting import displacement_axes
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    figure, (radial, angular) = plt.subplots(2, 1, sharex=True, figsize=(8, 7.5))
+    figure, radial, angular = displacement_axes(height=7.5)
     for model, curve in cmp.curves.items():
         colour = STYLE.get(model)
         radial.plot(curve["x_m"], curve["dr_m"] * 1e3, color=colour, label=f"{model}")
@@ -168,19 +164,9 @@ def comparison_figure(cmp: Comparison) -> Any:
                 capsize=3,
                 label=label,
             )
-    radial.set_ylabel("radial displacement (mm)")
-    radial.secondary_yaxis(
-        "right", functions=(lambda mm: mm / 25.4, lambda inch: inch * 25.4)
-    ).set_ylabel("radial displacement (in)")
-    radial.secondary_xaxis(
-        "top", functions=(lambda m: m / M_PER_FOOT, lambda ft: ft * M_PER_FOOT)
-    ).set_xlabel("downrange distance (ft)")
-    angular.set_ylabel("angular displacement (deg)")
-    angular.set_xlabel("downrange distance (m)")
     xmax = max(float(f["x_m"].max()) * 1.1, 1e-3)
     for axes in (radial, angular):
         axes.set_xlim(0.0, xmax)
-        axes.grid(True, alpha=0.3)
         axes.legend(loc="upper left", fontsize="small")
     radial.set_ylim(bottom=0.0, top=_top(cmp, "dr_m", 1e3, xmax))
     angular.set_ylim(bottom=0.0, top=_top(cmp, "alpha_deg", 1.0, xmax))

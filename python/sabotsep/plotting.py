@@ -18,10 +18,10 @@ MM_PER_INCH = 25.4  # exact
 M_PER_FOOT = 0.3048  # exact
 
 
-def displacement_axes() -> tuple[Figure, Axes, Axes]:
+def displacement_axes(height: float = 7.0) -> tuple[Figure, Axes, Axes]:
     """A figure of radial displacement (mm | in) over angular displacement
     (deg), against downrange distance (m | ft): the paper's Figs. 9–13 layout."""
-    figure, (radial, angular) = plt.subplots(2, 1, sharex=True, figsize=(8, 7))
+    figure, (radial, angular) = plt.subplots(2, 1, sharex=True, figsize=(8, height))
     radial.set_ylabel("radial displacement (mm)")
     radial.secondary_yaxis(
         "right", functions=(lambda mm: mm / MM_PER_INCH, lambda inch: inch * MM_PER_INCH)
