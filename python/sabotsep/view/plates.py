@@ -147,6 +147,22 @@ def distance_label(distance_m: float) -> str:
     return f"{distance_m:g}m".replace("-", "minus")
 
 
+def _save_plate(fig, ax, title: str, path: str | Path) -> Path:
+    """A plate's axes in mm seen from downrange, titled, written and closed."""
+    import matplotlib.pyplot as plt
+
+    ax.set_aspect("equal")
+    ax.set_xlabel("Y (mm)")
+    ax.set_ylabel("Z (mm)")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
 def write_plate_png(crossings: list[Crossing], distance_m: float, path: str | Path) -> Path:
     """The plate picture with matplotlib: footprints, cg marks, the rod, in mm."""
     import matplotlib
@@ -178,16 +194,7 @@ def write_plate_png(crossings: list[Crossing], distance_m: float, path: str | Pa
         ay, az = 1e3 * c.axis * 20  # the body axis direction, 20 mm per unit
         ax.annotate("", (y + ay, z + az), (y, z), arrowprops={"arrowstyle": "->"})
     ax.autoscale_view()
-    ax.set_aspect("equal")
-    ax.set_xlabel("Y (mm)")
-    ax.set_ylabel("Z (mm)")
-    ax.set_title(f"witness plate at {distance_m:g} m (seen from downrange)")
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return _save_plate(fig, ax, f"witness plate at {distance_m:g} m (seen from downrange)", path)
 
 
 REGIME_COLOURS = {"contact": "#8c8c8c", "interaction": "#e6550d", "free_flight": "#3182bd"}
@@ -265,14 +272,5 @@ def write_dispersion_png(
         for level in SIGMA_LEVELS:
             e = dispersion_ellipse(pts, level).outline()
             ax.plot(e[:, 0], e[:, 1], "-" if level == 1 else "--", color=dots.get_color())
-    ax.set_aspect("equal")
-    ax.set_xlabel("Y (mm)")
-    ax.set_ylabel("Z (mm)")
-    ax.set_title(f"dispersion at {distance_m:g} m: 1σ (solid), 2σ (dashed)")
     ax.legend(fontsize=8)
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return _save_plate(fig, ax, f"dispersion at {distance_m:g} m: 1σ (solid), 2σ (dashed)", path)
