@@ -33,8 +33,8 @@ fn continuous_on_each_side_with_a_jump_at_detachment() {
     let outer = p.scoop[p.scoop.len() - 1].theta;
     // The pitch at which the outer segment's deflection reaches δ_max:
     // δ = θ − α measured from the flow (model.md §6.4.1), θ > 90° here.
-    let alpha_d = outer - (std::f64::consts::PI - p.flow.max_deflection);
-    assert!((deflection(outer, alpha_d) - p.flow.max_deflection).abs() < 1e-9);
+    let alpha_d = outer - (std::f64::consts::PI - p.flow.max_deflection());
+    assert!((deflection(outer, alpha_d) - p.flow.max_deflection()).abs() < 1e-9);
     let eps = 1e-7;
     let (below, flow_below) = scoop_load(&p, alpha_d - eps);
     let (above, flow_above) = scoop_load(&p, alpha_d + eps);

@@ -30,8 +30,6 @@ pub struct FlowState {
     pub pitot: f64,
     /// Modified-Newtonian Cp_max = (p0' − p∞)/q∞ (model.md §6.2).
     pub cp_max_modified: f64,
-    /// Largest deflection an attached oblique shock turns at M∞, rad.
-    pub max_deflection: f64,
     /// Attached oblique shocks in this stream (θ_max and the cubic's
     /// coefficients prepared).
     pub shocks: gas::ShockStream,
@@ -46,7 +44,6 @@ impl FlowState {
         let q = 0.5 * free.density * velocity * velocity;
         let pitot = free.pressure * gas::pitot_pressure_ratio(mach, g)?;
         let shocks = gas::ShockStream::new(mach, g)?;
-        let max_deflection = shocks.max.deflection;
         Ok(Self {
             free,
             velocity,
@@ -54,9 +51,13 @@ impl FlowState {
             q,
             pitot,
             cp_max_modified: (pitot - free.pressure) / q,
-            max_deflection,
             shocks,
             sonic_pressure_ratio: gas::sonic_ratios(g)?.pressure,
         })
+    }
+
+    /// Largest deflection an attached oblique shock turns at M∞, rad.
+    pub fn max_deflection(&self) -> f64 {
+        self.shocks.max.deflection
     }
 }

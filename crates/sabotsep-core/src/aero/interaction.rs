@@ -126,7 +126,7 @@ pub fn scoop_pressures(
     match n {
         1 | 2 => {
             let (delta, sin_d, cos_d) = deflection_trig(&strips[n - 1], pitch);
-            if delta > flow.max_deflection {
+            if delta > flow.max_deflection() {
                 return whole_detached();
             }
             // Attached on the outer segment, or an expansion (δ ≤ 0) which we
