@@ -255,15 +255,22 @@ pub struct ShockJump {
 }
 
 /// The Rankine–Hugoniot jump for normal Mach number `mn` >= 1.
+/// p2/p1 and the downstream Mach number of a normal shock at upstream M²
+/// `m2` (model.md §2.2), written so that both are exactly 1 at M = 1.
+fn normal_pressure_and_mach(m2: f64, g: f64) -> (f64, f64) {
+    let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
+    let mach2 = (((g - 1.0) * m2 + 2.0) / (2.0 * g * m2 - (g - 1.0))).sqrt();
+    (p2_p1, mach2)
+}
+
 fn normal_jump(mn: f64, gamma: f64) -> ShockJump {
     let m2 = mn * mn;
     let g = gamma;
     // Written so that every ratio is exactly 1 at M = 1 (model.md §2.2: the
     // cautionary precedence bug gave ρ2/ρ1 = 1.6 there).
-    let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
+    let (p2_p1, mach2) = normal_pressure_and_mach(m2, g);
     let rho2_rho1 = (g + 1.0) * m2 / ((g - 1.0) * m2 + 2.0);
     let t2_t1 = p2_p1 / rho2_rho1;
-    let mach2 = (((g - 1.0) * m2 + 2.0) / (2.0 * g * m2 - (g - 1.0))).sqrt();
     // p02/p01 = (ρ2/ρ1)^(γ/(γ−1)) (p1/p2)^(1/(γ−1)).
     let p02_p01 = rho2_rho1.gas_pow(g / (g - 1.0)) * p2_p1.gas_pow(-1.0 / (g - 1.0));
     ShockJump {
@@ -437,10 +444,7 @@ impl ShockStream {
     ) -> Result<(f64, f64), GasError> {
         self.checked(deflection)?;
         let x = self.sin2_beta(sin_d * sin_d, branch);
-        let g = self.gamma;
-        let mn2 = self.normal_mach_sq(x);
-        let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (mn2 - 1.0);
-        let mach2n = (((g - 1.0) * mn2 + 2.0) / (2.0 * g * mn2 - (g - 1.0))).sqrt();
+        let (p2_p1, mach2n) = normal_pressure_and_mach(self.normal_mach_sq(x), self.gamma);
         Ok((p2_p1, downstream_mach(mach2n, x, sin_d, cos_d)))
     }
 
