@@ -87,8 +87,10 @@ impl<'a> FreePhase<'a> {
     /// what an outside integrator (SciPy, for the benchmark) is handed.
     pub fn without_events(p: &'a Problem, regime: Regime, on_rod: bool) -> Self {
         Self {
+            p,
+            regime,
+            on_rod,
             specs: Vec::new(),
-            ..Self::new(p, regime, on_rod)
         }
     }
 
