@@ -100,7 +100,7 @@ fn pieces(c: &mut Criterion) {
         scoop_stagnation_pressure: 3e6,
         theta_f_inner: p.scoop[0].theta,
         corner_height: 1e-3,
-        pitch: 0.05,
+        pitch: Pitch::new(0.05),
         length: 0.095,
         inlet_gap: 1e-3,
         exit_gap: 1e-9,

@@ -55,29 +55,54 @@ pub enum ShockBranch {
     Strong,
 }
 
-/// Powers with the exponents of a perfect gas, γ/(γ−1), 1/(γ−1),
-/// (γ+1)/(2(γ−1)) (model.md §2.1).
+/// A power x^e with an exponent of a perfect gas, γ/(γ−1), 1/(γ−1),
+/// (γ+1)/(2(γ−1)) (model.md §2.1), sorted once. For the usual γ (1.4, 5/3,
+/// 1.2) these exponents are multiples of ½, and an integer power of x times
+/// √x is several times cheaper than `powf` and as accurate; they are taken
+/// so when e is within 1e-9 of such a multiple (γ = 1.4 is
+/// 1.3999999999999999 in binary).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum GasExponent {
+    /// x^k.
+    Whole(i32),
+    /// x^k · √x.
+    HalfOver(i32),
+    /// x^e by `powf`.
+    Real(f64),
+}
+
+impl GasExponent {
+    pub(crate) fn new(e: f64) -> Self {
+        let twice = 2.0 * e;
+        let n = twice.round();
+        if (twice - n).abs() > 1e-9 || n.abs() > 32.0 {
+            return Self::Real(e);
+        }
+        let n = n as i32;
+        if n % 2 == 0 {
+            Self::Whole(n / 2)
+        } else {
+            Self::HalfOver(n.div_euclid(2))
+        }
+    }
+
+    pub(crate) fn pow(self, x: f64) -> f64 {
+        match self {
+            Self::Whole(k) => x.powi(k),
+            // x^k and √x are independent: their latencies overlap.
+            Self::HalfOver(k) => x.powi(k) * x.sqrt(),
+            Self::Real(e) => x.powf(e),
+        }
+    }
+}
+
 trait GasPow {
     fn gas_pow(self, e: f64) -> Self;
 }
 
 impl GasPow for f64 {
-    /// x^e. For the usual γ (1.4, 5/3, 1.2) these exponents are multiples of
-    /// ½, and an integer power of x or √x is several times cheaper than
-    /// `powf` and as accurate; they are taken so when e is within 1e-9 of
-    /// such a multiple (γ = 1.4 is 1.3999999999999999 in binary).
     fn gas_pow(self, e: f64) -> f64 {
-        let twice = 2.0 * e;
-        let n = twice.round();
-        if (twice - n).abs() > 1e-9 || n.abs() > 32.0 {
-            return self.powf(e);
-        }
-        let n = n as i32;
-        if n % 2 == 0 {
-            self.powi(n / 2)
-        } else {
-            self.sqrt().powi(n)
-        }
+        GasExponent::new(e).pow(self)
     }
 }
 
@@ -397,6 +422,11 @@ pub struct ShockStream {
     x_max: f64,
     /// sin²μ = 1/M², the Mach wave.
     x_min: f64,
+    /// sin θ_max.
+    sin_max: f64,
+    /// 1/(γ−1) and γ/(γ−1), the pitot and isentropic stagnation powers.
+    pitot_power: GasExponent,
+    isentropic_power: GasExponent,
 }
 
 impl ShockStream {
@@ -415,6 +445,9 @@ impl ShockStream {
             d0: -1.0 / (m2 * m2),
             x_max: max.beta.sin().powi(2),
             x_min: 1.0 / m2,
+            sin_max: max.deflection.sin(),
+            pitot_power: GasExponent::new(1.0 / (g - 1.0)),
+            isentropic_power: GasExponent::new(g / (g - 1.0)),
         })
     }
 
@@ -432,20 +465,56 @@ impl ShockStream {
         })
     }
 
-    /// Only p2/p1 and the downstream Mach number of the same shock: what a
-    /// pressure model needs at every stage, without the wave angle's asin
-    /// and the total-pressure ratio's powers.
-    /// The deflection comes with its sine and cosine, which the caller has.
-    pub fn pressure_and_mach(
+    /// Only p2/p1 and p0'/p1, the stagnation pressure of the turned stream
+    /// (the pitot pressure behind a normal shock if M2 > 1, isentropic if
+    /// not), per unit upstream static pressure: what the scoop model needs at
+    /// every stage (model.md §2.4). The deflection comes as its sine and
+    /// cosine, which the caller has (0 ≤ θ ≤ θ_max, so sin θ ≤ sin θ_max
+    /// decides attachment). Written with M2² = N/E so that one division
+    /// gives the pitot pressure's power base instead of three in series.
+    pub fn pressure_and_stagnation(
         &self,
-        deflection: f64,
         (sin_d, cos_d): (f64, f64),
         branch: ShockBranch,
     ) -> Result<(f64, f64), GasError> {
-        self.checked(deflection)?;
+        if !(sin_d.is_finite() && sin_d >= 0.0 && cos_d.is_finite() && cos_d >= 0.0) {
+            return Err(GasError::InvalidDeflection {
+                deflection: sin_d.atan2(cos_d),
+            });
+        }
+        if sin_d > self.sin_max {
+            return Err(GasError::Detached {
+                mach: self.mach,
+                deflection: sin_d.atan2(cos_d),
+                max_deflection: self.max.deflection,
+            });
+        }
+        let g = self.gamma;
         let x = self.sin2_beta(sin_d * sin_d, branch);
-        let (p2_p1, mach2n) = normal_pressure_and_mach(self.normal_mach_sq(x), self.gamma);
-        Ok((p2_p1, downstream_mach(mach2n, x, sin_d, cos_d)))
+        let mn2 = self.normal_mach_sq(x);
+        let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (mn2 - 1.0);
+        // M2n² = N/D (normal shock); M2 = M2n / sin(β − θ), so M2² = N/E.
+        let n = (g - 1.0) * mn2 + 2.0;
+        let d = 2.0 * g * mn2 - (g - 1.0);
+        let turned = x.sqrt() * cos_d - (1.0 - x).sqrt() * sin_d;
+        let e = if turned > 0.0 { d * turned * turned } else { d };
+        let p0_p2 = if n > e {
+            // Rayleigh pitot: a (a b)^(1/(γ−1)) with a = (γ+1)M2²/2,
+            // b = (γ+1)/(2γM2² − (γ−1)), so a b = (γ+1)²/2 · N/(2γN − (γ−1)E).
+            let a = 0.5 * (g + 1.0) * n / e;
+            let ab = 0.5 * (g + 1.0) * (g + 1.0) * n / (2.0 * g * n - (g - 1.0) * e);
+            a * self.pitot_power.pow(ab)
+        } else {
+            // Isentropic: (1 + (γ−1)/2 M2²)^(γ/(γ−1)).
+            self.isentropic_power.pow(1.0 + 0.5 * (g - 1.0) * n / e)
+        };
+        Ok((p2_p1, p2_p1 * p0_p2))
+    }
+
+    /// sin θ_max: a deflection of larger sine (and non-negative cosine)
+    /// detaches the shock.
+    pub fn sin_max_deflection(&self) -> f64 {
+        self.sin_max
     }
 
     fn checked(&self, deflection: f64) -> Result<f64, GasError> {

@@ -276,22 +276,35 @@ proptest! {
 
     #[test]
     fn lean_shock_route_matches_bisection(m in 1.05f64..20.0, frac in 0.0f64..0.999, g in 1.05f64..1.7) {
-        // The per-stage route (p2/p1 and M2 only) against β found by bisection
-        // and the textbook jump written out here (NACA 1135 eqs. 128, 132).
+        // The per-stage route (p2/p1 and the turned stream's stagnation
+        // pressure) against β found by bisection and the textbook jump, pitot
+        // and isentropic relations written out here with powf (NACA 1135 eqs.
+        // 44, 128, 132).
         let stream = ShockStream::new(m, g).unwrap();
         let th = frac * stream.max.deflection;
-        let (p2_p1, mach2) = stream.pressure_and_mach(th, th.sin_cos(), ShockBranch::Weak).unwrap();
+        let (p2_p1, p0_p1) = stream.pressure_and_stagnation(th.sin_cos(), ShockBranch::Weak).unwrap();
         let b = beta_by_bisection(m, th, g, true);
         let mn2 = (m * b.sin()).powi(2);
         let p_ref = (2.0 * g * mn2 - (g - 1.0)) / (g + 1.0);
         let m2n_ref = (((g - 1.0) * mn2 + 2.0) / (2.0 * g * mn2 - (g - 1.0))).sqrt();
-        let m2_ref = m2n_ref / (b - th).sin();
+        let m2 = (m2n_ref / (b - th).sin()).powi(2);
+        let p0_p2 = if m2 > 1.0 {
+            (0.5 * (g + 1.0) * m2).powf(g / (g - 1.0))
+                * ((g + 1.0) / (2.0 * g * m2 - (g - 1.0))).powf(1.0 / (g - 1.0))
+        } else {
+            (1.0 + 0.5 * (g - 1.0) * m2).powf(g / (g - 1.0))
+        };
         prop_assert!((p2_p1 / p_ref - 1.0).abs() < 1e-6, "{} vs {}", p2_p1, p_ref);
-        prop_assert!((mach2 / m2_ref - 1.0).abs() < 1e-5, "{} vs {}", mach2, m2_ref);
-        // and it is the full route's jump
+        prop_assert!((p0_p1 / (p_ref * p0_p2) - 1.0).abs() < 1e-5, "{} vs {}", p0_p1, p_ref * p0_p2);
+        // and it is the full route's jump, with the crate's own pitot ratio
         let full = stream.shock(th, ShockBranch::Weak).unwrap().jump;
         prop_assert!((full.p2_p1 - p2_p1).abs() <= 1e-14 * p2_p1);
-        prop_assert!((full.mach2 - mach2).abs() <= 1e-14 * mach2);
+        let p0_full = full.p2_p1 * if full.mach2 > 1.0 {
+            pitot_pressure_ratio(full.mach2, g).unwrap()
+        } else {
+            stagnation_pressure_ratio(full.mach2, g).unwrap()
+        };
+        prop_assert!((p0_full - p0_p1).abs() <= 1e-13 * p0_p1, "{} vs {}", p0_full, p0_p1);
     }
 
     #[test]

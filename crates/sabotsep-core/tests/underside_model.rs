@@ -4,6 +4,7 @@
 //! the choking judgement.
 
 use proptest::prelude::*;
+use sabotsep_core::aero::pitch::Pitch;
 use sabotsep_core::aero::underside::*;
 use sabotsep_core::gas;
 use std::f64::consts::PI;
@@ -158,7 +159,7 @@ fn inputs() -> UndersideInputs {
         scoop_stagnation_pressure: 3.8e6,
         theta_f_inner: 160f64.to_radians(),
         corner_height: 0.003,
-        pitch: 0.05,
+        pitch: Pitch::new(0.05),
         length: 0.08,
         inlet_gap: 0.003,
         exit_gap: 0.004,
@@ -179,7 +180,7 @@ fn pulse_peak_is_zukoski_plateau_scaled_by_factor() {
     assert_eq!(sol.pressure.pressure_at(span.end + 1e-9), base.pressure);
     // μ of the underside Mach places the pulse.
     let mu = (1.0 / base.mach).asin();
-    let expect = pulse_location(inp.corner_height, inp.theta_f_inner, inp.pitch, mu)
+    let expect = pulse_location(inp.corner_height, inp.theta_f_inner, 0.05, mu)
         .unwrap()
         .unwrap();
     assert_eq!(span, expect);

@@ -9,12 +9,13 @@
 use nalgebra::Vector3;
 
 use super::flow::FlowState;
+pub use super::pitch::Pitch;
 use super::scoop::{PreparedStrip, RadialPressure};
 use super::underside::{
     CornerExpansion, UndersideInputs, UndersideModel, UndersidePressure, UndersideRegime,
 };
 use super::{AeroError, Load};
-use crate::gas::{self, ShockBranch};
+use crate::gas::ShockBranch;
 use crate::geometry::{ConicalStrip, SideFace};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -72,23 +73,15 @@ pub fn deflection(theta: f64, alpha: f64) -> f64 {
     }
 }
 
-/// The deflection at a prepared segment with its sine and cosine, from the
+/// The sine and cosine of the deflection at a prepared segment, from the
 /// segment's and the pitch's (no trigonometric call): δ = asin(sin(θ − α)),
-/// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)| (model.md §6.4.1).
-fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> (f64, f64, f64) {
+/// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)|. δ lies in [−π/2, π/2],
+/// where sin δ is increasing: comparing sin δ decides what comparing δ would
+/// (model.md §6.4.1).
+fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> (f64, f64) {
     let sin_d = strip.sin_theta * pitch.cos - strip.cos_theta * pitch.sin;
     let cos_d = (strip.cos_theta * pitch.cos + strip.sin_theta * pitch.sin).abs();
-    (deflection(strip.strip.theta, pitch.angle), sin_d, cos_d)
-}
-
-/// Stagnation pressure behind a normal shock in a stream of static pressure
-/// p and Mach m (the pitot pressure; isentropic total pressure if subsonic).
-fn stagnation_behind(p: f64, m: f64, gamma: f64) -> Result<f64, AeroError> {
-    Ok(if m > 1.0 {
-        p * gas::pitot_pressure_ratio(m, gamma)?
-    } else {
-        p * gas::stagnation_pressure_ratio(m, gamma)?
-    })
+    (sin_d, cos_d)
 }
 
 /// Scoop pressures by the 1-, 2- and 3-segment logic of paper §3.3
@@ -99,7 +92,6 @@ pub fn scoop_pressures(
     pitch: &Pitch,
     shape: DetachedShape,
 ) -> Result<ScoopPressures, AeroError> {
-    let g = flow.free.gamma;
     let p_inf = flow.free.pressure;
     let sonic = flow.sonic_pressure_ratio;
     let n = strips.len();
@@ -125,21 +117,20 @@ pub fn scoop_pressures(
     };
     match n {
         1 | 2 => {
-            let (delta, sin_d, cos_d) = deflection_trig(&strips[n - 1], pitch);
-            if delta > flow.max_deflection() {
+            let (sin_d, cos_d) = deflection_trig(&strips[n - 1], pitch);
+            if sin_d > flow.shocks.sin_max_deflection() {
                 return whole_detached();
             }
             // Attached on the outer segment, or an expansion (δ ≤ 0) which we
             // load at p∞ (model.md §6.4.1).
-            let (p_outer, m_outer) = if delta > 0.0 {
-                let (p2_p1, mach2) =
-                    flow.shocks
-                        .pressure_and_mach(delta, (sin_d, cos_d), ShockBranch::Weak)?;
-                (p_inf * p2_p1, mach2)
+            let (p_outer, p0_corner) = if sin_d > 0.0 {
+                let (p2_p1, p0_p1) = flow
+                    .shocks
+                    .pressure_and_stagnation((sin_d, cos_d), ShockBranch::Weak)?;
+                (p_inf * p2_p1, p_inf * p0_p1)
             } else {
-                (p_inf, flow.mach)
+                (p_inf, flow.pitot)
             };
-            let p0_corner = stagnation_behind(p_outer, m_outer, g)?;
             let outer_law = constant(p_outer)?;
             let mut segments = [outer_law; MAX_SEGMENTS];
             if n == 2 {
@@ -166,37 +157,6 @@ fn gauge(law: RadialPressure, p_inf: f64) -> RadialPressure {
     let mut c = law.coeffs;
     c[0] -= p_inf;
     RadialPressure { coeffs: c }
-}
-
-/// An aerodynamic pitch α (front out positive) with its sine and cosine.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pitch {
-    pub angle: f64,
-    pub sin: f64,
-    pub cos: f64,
-}
-
-impl Pitch {
-    pub fn new(angle: f64) -> Self {
-        let (sin, cos) = angle.sin_cos();
-        Self { angle, sin, cos }
-    }
-
-    /// The pitch of a wind of body components (·, w_y, w_z):
-    /// α = atan2(w_y, −w_z), its sine and cosine by normalising (model.md §6.4.1).
-    pub fn of_wind(wind: &Vector3<f64>) -> Self {
-        // Wind speeds are far from overflow: no need for hypot's care.
-        let norm = (wind.y * wind.y + wind.z * wind.z).sqrt();
-        if norm > 0.0 {
-            Self {
-                angle: wind.y.atan2(-wind.z),
-                sin: wind.y / norm,
-                cos: -wind.z / norm,
-            }
-        } else {
-            Self::new(0.0)
-        }
-    }
 }
 
 /// Where the petal is relative to the rod, as the interaction model needs it.
@@ -331,7 +291,7 @@ impl InteractionModel {
             scoop_stagnation_pressure: sp.corner_stagnation,
             theta_f_inner: scoop[0].strip.theta,
             corner_height: pose.corner_gap.max(MIN_GAP),
-            pitch: pose.pitch.angle,
+            pitch: pose.pitch,
             length: surfaces.underside_length,
             inlet_gap: pose.corner_gap.max(MIN_GAP),
             exit_gap: pose.aft_gap.max(MIN_GAP),
@@ -406,20 +366,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn pitch_of_a_wind_is_its_angle_with_that_angle_s_sine_and_cosine() {
-        for (wy, wz) in [(0.0, -2600.0), (150.0, -2590.0), (-40.0, -1.0), (3.0, 2.0)] {
-            let p = Pitch::of_wind(&Vector3::new(7.0, wy, wz));
-            let r = Pitch::new(f64::atan2(wy, -wz));
-            assert_eq!(p.angle, r.angle);
-            assert!((p.sin - r.sin).abs() < 1e-15 && (p.cos - r.cos).abs() < 1e-15);
-        }
-        assert_eq!(
-            Pitch::of_wind(&Vector3::new(1.0, 0.0, 0.0)),
-            Pitch::new(0.0)
-        );
-    }
-
-    #[test]
     fn deflection_trig_is_the_sine_and_cosine_of_the_deflection() {
         for i in 1..40 {
             let theta = std::f64::consts::PI * f64::from(i) / 40.0;
@@ -433,8 +379,8 @@ mod tests {
             let prepared = PreparedStrip::new(&strip, 0.7).unwrap();
             for j in -9..=9 {
                 let pitch = Pitch::new(0.17 * f64::from(j));
-                let (d, s, c) = deflection_trig(&prepared, &pitch);
-                let (s_ref, c_ref) = d.sin_cos();
+                let (s, c) = deflection_trig(&prepared, &pitch);
+                let (s_ref, c_ref) = deflection(theta, 0.17 * f64::from(j)).sin_cos();
                 assert!((s - s_ref).abs() < 1e-14 && (c - c_ref).abs() < 1e-14);
             }
         }

@@ -8,6 +8,7 @@ pub mod flow;
 pub mod freeflight;
 pub mod interaction;
 pub mod newtonian;
+pub mod pitch;
 pub mod scoop;
 pub mod underside;
 

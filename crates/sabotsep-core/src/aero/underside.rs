@@ -9,6 +9,7 @@
 //!
 //! Coordinate s: distance along the underside, aft from the corner, m.
 
+use super::pitch::Pitch;
 use crate::gas::{self, FlowBranch, GasError};
 use std::f64::consts::{FRAC_PI_2, PI};
 use thiserror::Error;
@@ -390,8 +391,8 @@ pub struct UndersideInputs {
     pub theta_f_inner: f64,
     /// δ: height of the inner corner above the rod surface, m.
     pub corner_height: f64,
-    /// α: petal pitch, front out positive, rad.
-    pub pitch: f64,
+    /// α: petal pitch, front out positive.
+    pub pitch: Pitch,
     /// Length of the underside, m.
     pub length: f64,
     /// Gap between underside and rod at the corner and at the aft end, m.
@@ -507,12 +508,15 @@ impl UndersideModel {
             inp.corner_height,
             "> 0",
         )?;
-        require(
-            inp.pitch.abs() < FRAC_PI_2,
-            "petal pitch alpha (rad)",
-            inp.pitch,
-            "|alpha| < pi/2",
-        )?;
+        // |α| < π/2 is cos α > 0 (NaN fails it too); the angle itself is
+        // computed only for the message.
+        if !(inp.pitch.cos > 0.0 && inp.pitch.sin.is_finite()) {
+            return Err(UndersideError::InvalidInput {
+                quantity: "petal pitch alpha (rad)",
+                value: inp.pitch.angle(),
+                expected: "|alpha| < pi/2",
+            });
+        }
         require(
             inp.inlet_gap > 0.0,
             "inlet gap height (m)",
@@ -560,7 +564,7 @@ impl UndersideModel {
         let pulse = pulse_span(
             inp.corner_height,
             expansion.sin_cos_theta_f,
-            inp.pitch.sin_cos(),
+            (inp.pitch.sin, inp.pitch.cos),
             expansion.cot_mu,
         );
         let pressure = match pulse {

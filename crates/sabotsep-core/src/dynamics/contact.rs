@@ -36,12 +36,14 @@ pub fn normal_force(
     normal_body: &Vector3<f64>,
 ) -> f64 {
     let (c, n_b) = (contact_body, normal_body);
+    // Acceleration of C per unit normal force: independent of the loads, so
+    // its reciprocal is ready before they are.
+    let per_unit = n_b * mp.inv_mass() + inverse_inertia(mp, &c.cross(n_b)).cross(c);
+    let compliance_inv = 1.0 / n_b.dot(&per_unit);
     let omega = mp.omega_from_h(&state.h_body);
     // Body-axis acceleration of C without the contact force.
-    let a_cg = force_body / mp.mass;
+    let a_cg = force_body * mp.inv_mass();
     let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(&state.h_body)));
     let a_c = a_cg + omega_dot.cross(c) + omega.cross(&omega.cross(c));
-    // Acceleration of C per unit normal force.
-    let per_unit = n_b / mp.mass + inverse_inertia(mp, &c.cross(n_b)).cross(c);
-    -n_b.dot(&a_c) / n_b.dot(&per_unit)
+    -n_b.dot(&a_c) * compliance_inv
 }

@@ -27,6 +27,11 @@ pub struct MassProperties {
     pub iyy: f64,
     pub izz: f64,
     pub iyz: f64,
+    /// 1/m, 1/Ixx and 1/(Iyy Izz − Iyz²), computed once: the equations of
+    /// motion need J⁻¹ and 1/m several times per stage (model.md §1.4).
+    inv_mass: f64,
+    inv_ixx: f64,
+    inv_det: f64,
 }
 
 impl MassProperties {
@@ -57,7 +62,15 @@ impl MassProperties {
             iyy,
             izz,
             iyz,
+            inv_mass: 1.0 / mass,
+            inv_ixx: 1.0 / ixx,
+            inv_det: 1.0 / (iyy * izz - iyz * iyz),
         })
+    }
+
+    /// 1/m, kg⁻¹.
+    pub fn inv_mass(&self) -> f64 {
+        self.inv_mass
     }
 
     /// The body-axis inertia tensor J (eq. 7).
@@ -71,9 +84,9 @@ impl MassProperties {
 
     /// ω = J⁻¹ h in closed form (model.md §1.4).
     pub fn omega_from_h(&self, h: &Vector3<f64>) -> Vector3<f64> {
-        let inv_det = 1.0 / (self.iyy * self.izz - self.iyz * self.iyz);
+        let inv_det = self.inv_det;
         Vector3::new(
-            h.x / self.ixx,
+            h.x * self.inv_ixx,
             (self.izz * h.y + self.iyz * h.z) * inv_det,
             (self.iyy * h.z + self.iyz * h.y) * inv_det,
         )

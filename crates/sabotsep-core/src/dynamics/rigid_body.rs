@@ -49,7 +49,7 @@ pub fn derivative(
     }
 
     dydt[0..3].copy_from_slice(&y[3..6]);
-    let accel = force_inertial / mp.mass;
+    let accel = force_inertial * mp.inv_mass();
     dydt[3..6].copy_from_slice(accel.as_slice());
     let h_dot = moment_body - omega.cross(&h);
     dydt[hi..hi + 3].copy_from_slice(h_dot.as_slice());

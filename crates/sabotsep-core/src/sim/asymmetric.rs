@@ -485,11 +485,11 @@ fn contact_terms(
 ) -> ContactTerms {
     let n_b = part.att.transpose() * normal;
     let w = s.omega_body(mp);
-    let a_cg = part.att.transpose() * part.force / mp.mass;
+    let a_cg = part.att.transpose() * part.force * mp.inv_mass();
     let m_b = part.att.transpose() * part.moment;
     let w_dot = mp.omega_from_h(&(m_b - w.cross(&s.h_body)));
     let a_c = a_cg + w_dot.cross(c) + w.cross(&w.cross(c));
-    let per = n_b / mp.mass + mp.omega_from_h(&c.cross(&n_b)).cross(c);
+    let per = n_b * mp.inv_mass() + mp.omega_from_h(&c.cross(&n_b)).cross(c);
     ContactTerms {
         normal,
         q,
