@@ -256,6 +256,24 @@ def test_per_petal_lists_need_asymmetric_discard_and_one_value_per_petal():
     assert "one value per petal (4), got 2" in errors["initial.pitch_rates"]
 
 
+def test_attitude_follows_the_discard_and_planar_needs_symmetric():
+    # Symmetric discard keeps the petal in its plane (model.md §4.5).
+    symmetric = quiet_load("hvp_009").resolved()
+    assert symmetric.models.attitude == "planar"
+    assert symmetric.core_dict()["models"]["attitude"] == "planar"
+    chosen = quiet_load("hvp_009").with_overrides({"models.attitude": "quaternion"})
+    assert chosen.resolved().models.attitude == "quaternion"
+    asymmetric = quiet_load("hvp_009").with_overrides({"simulation.discard": "asymmetric"})
+    assert asymmetric.resolved().models.attitude == "quaternion"
+
+    def planar_asymmetric(d):
+        d["simulation"]["discard"] = "asymmetric"
+        d["models"]["attitude"] = "planar"
+
+    errors = rejected(planar_asymmetric)
+    assert "asymmetric discard does not" in errors["models.attitude"]
+
+
 def test_unknown_model_choice():
     errors = rejected(lambda d: d["models"].update(newtonian="bent"))
     assert errors == {"models.newtonian": "expected 'modified' or 'straight', got 'bent'"}

@@ -419,7 +419,7 @@ DetachedScoop = Literal["linear", "parabolic"]
 Newtonian = Literal["modified", "straight"]
 SideFaceModel = Literal["actual", "cylinder"]
 Pulse = Literal["zukoski", "none"]
-Attitude = Literal["quaternion", "euler313"]
+Attitude = Literal["planar", "quaternion", "euler313"]
 Interaction = Literal["paper", "analytic"]
 
 
@@ -441,8 +441,8 @@ class Simulation(_Section):
     discard: Literal["symmetric", "asymmetric"] = "symmetric"
 
 
-# The paper's two codes (§5 of the reading notes). Both carry attitude as a
-# quaternion: the 3-1-3 angles are singular at θ = 0, where every petal starts.
+# The paper's two codes (§5 of the reading notes). The attitude form is not
+# part of either: it follows the discard (see `default_attitude`).
 PRESETS: dict[str, dict[str, dict[str, Any]]] = {
     "modified": {
         "models": {
@@ -453,7 +453,6 @@ PRESETS: dict[str, dict[str, dict[str, Any]]] = {
             "pulse": "zukoski",
             "pulse_factor": 1.0,
             "underside_factor": 1.0,
-            "attitude": "quaternion",
         },
         "solver": {"method": "rkf78", "controller": "standard"},
     },
@@ -466,7 +465,6 @@ PRESETS: dict[str, dict[str, dict[str, Any]]] = {
             "pulse": "zukoski",
             "pulse_factor": 1.0,
             "underside_factor": 1.0,
-            "attitude": "quaternion",
         },
         # eqs. 25–26 are a 5(6) pair, with step doubling and halving
         "solver": {"method": "rkf56", "controller": "halving"},
@@ -475,6 +473,14 @@ PRESETS: dict[str, dict[str, dict[str, Any]]] = {
 
 
 # -------------------------------------------------------------------------- case
+
+
+def default_attitude(discard: str) -> str:
+    """Symmetric discard keeps the petal in its plane of symmetry, so its 7
+    planar states are exact (model.md §4.5); asymmetric discard needs all six
+    degrees of freedom, carried as a quaternion (the 3-1-3 angles are
+    singular at θ = 0, where every petal starts)."""
+    return "planar" if discard == "symmetric" else "quaternion"
 
 
 class Case(_Section):
@@ -505,6 +511,12 @@ class Case(_Section):
                         ("projectile", name),
                         "required for simulation.discard = 'asymmetric' (the rod is a body)",
                     )
+        if self.simulation.discard == "asymmetric" and self.models.attitude == "planar":
+            raise FieldError(
+                ("models", "attitude"),
+                "'planar' holds a petal in its plane of symmetry, which asymmetric discard "
+                "does not: expected 'quaternion' or 'euler313'",
+            )
         n = self.petal.petal_count()
         for name in ("release_delay", "pitch_rates"):
             values = getattr(self.initial, name)
@@ -562,6 +574,7 @@ class Case(_Section):
         for section in ("models", "solver"):
             for key, value in preset[section].items():
                 data[section].setdefault(key, value)
+        data["models"].setdefault("attitude", default_attitude(self.simulation.discard))
         petal = data["petal"]
         petal.setdefault("count", self.petal.petal_count())
         half_angle = Quantity(math.degrees(self.petal.half_angle_si()), "deg")

@@ -5,7 +5,7 @@
 /// the scan runs only when it is not.
 #[inline]
 pub(crate) fn first_non_finite(v: &[f64]) -> Option<usize> {
-    if v.iter().fold(true, |ok, x| ok & x.is_finite()) {
+    if !v.iter().fold(0.0, |sum, x| sum + x * 0.0).is_nan() {
         None
     } else {
         v.iter().position(|x| !x.is_finite())

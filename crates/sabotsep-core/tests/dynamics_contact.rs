@@ -33,7 +33,7 @@ fn static_push_balances_the_applied_force() {
     // C straight below the cg: a force toward the surface is carried whole.
     let n = normal_force(
         &mp,
-        &rest,
+        &rest.h_body,
         &Vector3::new(0.0, -5.0, 0.0),
         &Vector3::zeros(),
         &Vector3::new(0.0, -0.01, 0.0),
@@ -43,7 +43,7 @@ fn static_push_balances_the_applied_force() {
     // Pulled away from the surface, the contact would have to pull: N < 0.
     let n = normal_force(
         &mp,
-        &rest,
+        &rest.h_body,
         &Vector3::new(0.0, 5.0, 0.0),
         &Vector3::zeros(),
         &Vector3::new(0.0, -0.01, 0.0),
@@ -73,7 +73,7 @@ impl OdeSystem for Sliding {
         let n_hat = Vector3::y();
         let n = normal_force(
             &self.mp,
-            &s,
+            &s.h_body,
             &s.to_body(&self.force),
             &self.moment,
             &self.c,

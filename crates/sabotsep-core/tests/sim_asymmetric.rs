@@ -311,6 +311,15 @@ fn missing_rod_data_and_wrong_list_lengths_are_refused_by_name() {
         "{e}"
     );
 
+    // Each petal of an asymmetric discard leaves its plane: no planar form.
+    let mut spec = hvp_009("asymmetric", 1e-8, 1e-4);
+    spec.models.attitude = "planar".into();
+    let e = Problem::from_spec(&spec).unwrap_err().to_string();
+    assert!(
+        e.contains("models.attitude = planar") && e.contains("asymmetric"),
+        "{e}"
+    );
+
     let mut spec = hvp_009("asymmetric", 1e-8, 1e-4);
     spec.initial.pitch_rates = Some(vec![1.0; 5]);
     let e = Problem::from_spec(&spec).unwrap_err().to_string();

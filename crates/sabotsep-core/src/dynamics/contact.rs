@@ -16,7 +16,6 @@
 use nalgebra::Vector3;
 
 use super::mass::MassProperties;
-use super::state::BodyState;
 
 /// J⁻¹ v in body axes (the eq. 7 tensor).
 fn inverse_inertia(mp: &MassProperties, v: &Vector3<f64>) -> Vector3<f64> {
@@ -24,12 +23,13 @@ fn inverse_inertia(mp: &MassProperties, v: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// The normal force the contact must exert, N (negative: the contact would
-/// have to pull, so it has released). All in body axes: `force_body` through
-/// the cg, `moment_body` about the cg, `contact_body` = C − cg,
-/// `normal_body` a unit vector (the caller has them there already).
+/// have to pull, so it has released). All in body axes: the body's angular
+/// momentum `h_body` about the cg, `force_body` through the cg,
+/// `moment_body` about the cg, `contact_body` = C − cg, `normal_body` a unit
+/// vector (the caller has them there already).
 pub fn normal_force(
     mp: &MassProperties,
-    state: &BodyState,
+    h_body: &Vector3<f64>,
     force_body: &Vector3<f64>,
     moment_body: &Vector3<f64>,
     contact_body: &Vector3<f64>,
@@ -40,10 +40,10 @@ pub fn normal_force(
     // its reciprocal is ready before they are.
     let per_unit = n_b * mp.inv_mass() + inverse_inertia(mp, &c.cross(n_b)).cross(c);
     let compliance_inv = 1.0 / n_b.dot(&per_unit);
-    let omega = mp.omega_from_h(&state.h_body);
+    let omega = mp.omega_from_h(h_body);
     // Body-axis acceleration of C without the contact force.
     let a_cg = force_body * mp.inv_mass();
-    let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(&state.h_body)));
+    let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(h_body)));
     let a_c = a_cg + omega_dot.cross(c) + omega.cross(&omega.cross(c));
     -n_b.dot(&a_c) * compliance_inv
 }

@@ -30,6 +30,11 @@ pub enum DynamicsError {
         sin_theta: f64,
         limit: f64,
     },
+    #[error(
+        "the planar form holds motion in the body's plane of symmetry (x = 0) only: \
+         {component} is {value}, expected 0"
+    )]
+    NotPlanar { component: &'static str, value: f64 },
     #[error("pivot contact normal must be a non-zero finite vector, got norm {norm}")]
     ContactNormal { norm: f64 },
 }

@@ -1,11 +1,12 @@
 //! Rigid-body dynamics (model.md §4): attitude, equations of motion of a free
-//! body in two attitude formulations, and rotation about a fixed contact point.
+//! body in three attitude formulations, and rotation about a fixed contact point.
 
 pub mod attitude;
 pub mod contact;
 pub mod error;
 pub mod mass;
 pub mod pivot;
+pub mod planar;
 pub mod rigid_body;
 pub mod state;
 
@@ -13,5 +14,6 @@ pub use attitude::EulerAngles313;
 pub use error::DynamicsError;
 pub use mass::MassProperties;
 pub use pivot::{Pivot, PivotLoads, PivotState};
+pub use planar::PlanarBody;
 pub use rigid_body::{derivative, renormalise};
-pub use state::{AttitudeForm, BodyState};
+pub use state::{AttitudeForm, BodyState, Placement};

@@ -13,6 +13,10 @@ pub enum AttitudeForm {
     Quaternion,
     /// 12 states: [X, Y, Z, Ẋ, Ẏ, Ż, ψ, θ, φ, h_x, h_y, h_z]; singular at sin θ = 0.
     Euler313,
+    /// 7 states: [Y, Z, Ẏ, Ż, q_w, q_x, h_x]: a body moving in its plane of
+    /// symmetry x = 0, turned about x by the quaternion (q_w, q_x, 0, 0)
+    /// (model.md §4.5).
+    Planar,
 }
 
 impl AttitudeForm {
@@ -20,6 +24,7 @@ impl AttitudeForm {
         match self {
             AttitudeForm::Quaternion => 13,
             AttitudeForm::Euler313 => 12,
+            AttitudeForm::Planar => 7,
         }
     }
 
@@ -57,6 +62,9 @@ impl BodyState {
     /// Write the state into `out` (length `form.state_len()`).
     pub fn pack(&self, form: AttitudeForm, out: &mut [f64]) -> Result<(), DynamicsError> {
         form.check_len("packed state", out.len())?;
+        if form == AttitudeForm::Planar {
+            return self.pack_planar(out);
+        }
         out[0..3].copy_from_slice(self.position.as_slice());
         out[3..6].copy_from_slice(self.velocity.as_slice());
         match form {
@@ -68,9 +76,38 @@ impl BodyState {
                 let e = self.euler313();
                 out[6..9].copy_from_slice(&[e.psi, e.theta, e.phi]);
             }
+            AttitudeForm::Planar => unreachable!("packed by pack_planar"),
         }
         let hi = form.h_index();
         out[hi..hi + 3].copy_from_slice(self.h_body.as_slice());
+        Ok(())
+    }
+
+    /// The planar form's 7 states; refused unless the state lies in the
+    /// plane x = 0 and turns about x only (model.md §4.5).
+    fn pack_planar(&self, out: &mut [f64]) -> Result<(), DynamicsError> {
+        let q = self.attitude.quaternion();
+        for (component, value) in [
+            ("position.x", self.position.x),
+            ("velocity.x", self.velocity.x),
+            ("attitude quaternion y", q.j),
+            ("attitude quaternion z", q.k),
+            ("h_body.y", self.h_body.y),
+            ("h_body.z", self.h_body.z),
+        ] {
+            if value != 0.0 {
+                return Err(DynamicsError::NotPlanar { component, value });
+            }
+        }
+        out.copy_from_slice(&[
+            self.position.y,
+            self.position.z,
+            self.velocity.y,
+            self.velocity.z,
+            q.w,
+            q.i,
+            self.h_body.x,
+        ]);
         Ok(())
     }
 
@@ -81,6 +118,14 @@ impl BodyState {
         let attitude = match form {
             AttitudeForm::Quaternion => unit_quaternion(&y[6..10])?,
             AttitudeForm::Euler313 => EulerAngles313::new(y[6], y[7], y[8]).quaternion(),
+            AttitudeForm::Planar => {
+                return Ok(Self {
+                    position: Vector3::new(0.0, y[0], y[1]),
+                    velocity: Vector3::new(0.0, y[2], y[3]),
+                    attitude: unit_quaternion(&[y[4], y[5], 0.0, 0.0])?,
+                    h_body: Vector3::new(y[6], 0.0, 0.0),
+                })
+            }
         };
         let hi = form.h_index();
         Ok(Self {
@@ -133,6 +178,41 @@ impl BodyState {
     /// v_B = Rᵀ v_N.
     pub fn to_body(&self, v_inertial: &Vector3<f64>) -> Vector3<f64> {
         self.attitude.inverse_transform_vector(v_inertial)
+    }
+}
+
+/// What the loads and the contact need of a body: where its cg is, how it
+/// moves, how it is turned and its angular momentum (model.md §7.2). A
+/// full [`BodyState`] and a [`super::planar::PlanarBody`] both provide it, so
+/// one code path serves both formulations.
+pub trait Placement {
+    /// cg position, inertial frame, m.
+    fn position(&self) -> Vector3<f64>;
+    /// cg velocity, inertial frame, m/s.
+    fn velocity(&self) -> Vector3<f64>;
+    /// v_N = R v_B.
+    fn to_inertial(&self, v_body: &Vector3<f64>) -> Vector3<f64>;
+    /// v_B = Rᵀ v_N.
+    fn to_body(&self, v_inertial: &Vector3<f64>) -> Vector3<f64>;
+    /// Angular momentum about the cg, body components.
+    fn h_body(&self) -> Vector3<f64>;
+}
+
+impl Placement for BodyState {
+    fn position(&self) -> Vector3<f64> {
+        self.position
+    }
+    fn velocity(&self) -> Vector3<f64> {
+        self.velocity
+    }
+    fn to_inertial(&self, v_body: &Vector3<f64>) -> Vector3<f64> {
+        BodyState::to_inertial(self, v_body)
+    }
+    fn to_body(&self, v_inertial: &Vector3<f64>) -> Vector3<f64> {
+        BodyState::to_body(self, v_inertial)
+    }
+    fn h_body(&self) -> Vector3<f64> {
+        self.h_body
     }
 }
 

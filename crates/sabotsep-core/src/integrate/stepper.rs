@@ -18,6 +18,8 @@ pub(crate) struct Workspace {
     pub(crate) f_new: Vec<f64>,
     /// h Σ (b_i − b̂_i) k_i, eq. 27.
     pub(crate) err: Vec<f64>,
+    /// One combination's non-zero terms (stage j, coefficient).
+    terms: Vec<(usize, f64)>,
 }
 
 impl Workspace {
@@ -44,6 +46,7 @@ impl Workspace {
             y_new: vec![0.0; n],
             f_new: vec![0.0; n],
             err: vec![0.0; n],
+            terms: Vec::with_capacity(stages),
         }
     }
 }
@@ -69,16 +72,12 @@ pub(crate) fn rk_step<S: OdeSystem>(
     let c = tab.c();
     for (i, &ci) in c.iter().enumerate().skip(1) {
         ws.y_stage.copy_from_slice(y);
-        for j in 0..i {
+        ws.terms.clear();
+        ws.terms.extend((0..i).filter_map(|j| {
             let a = tab.a(i, j);
-            if a != 0.0 {
-                let ha = h * a;
-                let kj = &ws.k[j * n..(j + 1) * n];
-                for (ys, kv) in ws.y_stage.iter_mut().zip(kj) {
-                    *ys += ha * kv;
-                }
-            }
-        }
+            (a != 0.0).then_some((j, h * a))
+        }));
+        add_terms(&mut ws.y_stage, &ws.k, &ws.terms);
         let (_, rest) = ws.k.split_at_mut(i * n);
         let ki = &mut rest[..n];
         sys.rhs(t + ci * h, &ws.y_stage, ki)?;
@@ -87,17 +86,50 @@ pub(crate) fn rk_step<S: OdeSystem>(
         }
     }
     ws.y_new.copy_from_slice(y);
+    ws.terms.clear();
+    ws.terms
+        .extend((0..s).filter(|&i| w[i] != 0.0).map(|i| (i, h * w[i])));
+    add_terms(&mut ws.y_new, &ws.k, &ws.terms);
     ws.err.fill(0.0);
-    for i in 0..s {
-        let (hw, he) = (h * w[i], h * e[i]);
-        if hw == 0.0 && he == 0.0 {
-            continue;
-        }
-        let ki = &ws.k[i * n..(i + 1) * n];
-        for ((yn, er), kv) in ws.y_new.iter_mut().zip(ws.err.iter_mut()).zip(ki) {
-            *yn += hw * kv;
-            *er += he * kv;
+    ws.terms.clear();
+    ws.terms
+        .extend((0..s).filter(|&i| e[i] != 0.0).map(|i| (i, h * e[i])));
+    add_terms(&mut ws.err, &ws.k, &ws.terms);
+    Ok(None)
+}
+
+/// out += Σ_t c_t k_{j_t} for `terms` = [(j_t, c_t)], k stage-major with
+/// rows of out's length. The terms are added in order, so each component is
+/// rounded exactly as adding them one at a time; taking up to four per pass
+/// over the vector saves the passes' overhead (model.md §3.1).
+fn add_terms(out: &mut [f64], k: &[f64], terms: &[(usize, f64)]) {
+    let n = out.len();
+    let row = |j: usize| &k[j * n..(j + 1) * n];
+    for chunk in terms.chunks(4) {
+        match *chunk {
+            [(j0, c0), (j1, c1), (j2, c2), (j3, c3)] => {
+                let rows = row(j0).iter().zip(row(j1)).zip(row(j2)).zip(row(j3));
+                for (o, (((a, b), c), d)) in out.iter_mut().zip(rows) {
+                    *o = *o + c0 * a + c1 * b + c2 * c + c3 * d;
+                }
+            }
+            [(j0, c0), (j1, c1), (j2, c2)] => {
+                let rows = row(j0).iter().zip(row(j1)).zip(row(j2));
+                for (o, ((a, b), c)) in out.iter_mut().zip(rows) {
+                    *o = *o + c0 * a + c1 * b + c2 * c;
+                }
+            }
+            [(j0, c0), (j1, c1)] => {
+                for (o, (a, b)) in out.iter_mut().zip(row(j0).iter().zip(row(j1))) {
+                    *o = *o + c0 * a + c1 * b;
+                }
+            }
+            [(j0, c0)] => {
+                for (o, a) in out.iter_mut().zip(row(j0)) {
+                    *o += c0 * a;
+                }
+            }
+            _ => unreachable!("chunks of one to four"),
         }
     }
-    Ok(None)
 }

@@ -7,7 +7,7 @@ use super::problem::Problem;
 use super::trajectory::Regime;
 use crate::aero::interaction::{InteractionLoad, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
-use crate::dynamics::state::BodyState;
+use crate::dynamics::state::{BodyState, Placement};
 
 /// Both models' loads about the petal's cg, body axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,8 +30,8 @@ impl PetalLoads {
 
 /// Distance from the rod surface of a body point given about O (rest frame,
 /// the rod along z; the cg sits at `cg` from O in body axes).
-pub fn gap_of(problem: &Problem, s: &BodyState, point_o: &Vector3<f64>) -> f64 {
-    let p = s.position + s.to_inertial(&(point_o - problem.geometry.cg));
+pub fn gap_of(problem: &Problem, s: &impl Placement, point_o: &Vector3<f64>) -> f64 {
+    let p = s.position() + s.to_inertial(&(point_o - problem.geometry.cg));
     // Positions are centimetres: no need for hypot's overflow care.
     (p.x * p.x + p.y * p.y).sqrt() - problem.rod_radius
 }
@@ -48,8 +48,8 @@ pub fn clearance(problem: &Problem, s: &BodyState) -> f64 {
 /// The air's velocity relative to the petal, body axes: the freestream −V ẑ
 /// of the rest frame less the cg's velocity (rotation-induced velocities,
 /// ~10 m/s against V ~ 2600 m/s, are neglected; model.md §7.2).
-pub fn wind_body(problem: &Problem, s: &BodyState) -> Vector3<f64> {
-    let wind = Vector3::new(0.0, 0.0, -problem.flow.velocity) - s.velocity;
+pub fn wind_body(problem: &Problem, s: &impl Placement) -> Vector3<f64> {
+    let wind = Vector3::new(0.0, 0.0, -problem.flow.velocity) - s.velocity();
     s.to_body(&wind)
 }
 
@@ -67,7 +67,7 @@ pub fn pitch_outward(s: &BodyState) -> f64 {
 }
 
 /// The interaction model's pose of a petal state.
-fn interaction_pose(problem: &Problem, s: &BodyState, wind: &Vector3<f64>) -> InteractionPose {
+fn interaction_pose(problem: &Problem, s: &impl Placement, wind: &Vector3<f64>) -> InteractionPose {
     let u = &problem.geometry.underside;
     InteractionPose {
         pitch: Pitch::of_wind(wind),
@@ -79,7 +79,7 @@ fn interaction_pose(problem: &Problem, s: &BodyState, wind: &Vector3<f64>) -> In
 /// The interaction-region load (model.md §6.4), and the same moved to the cg.
 pub fn interaction_cg(
     problem: &Problem,
-    s: &BodyState,
+    s: &impl Placement,
 ) -> Result<(InteractionLoad, Load), AeroError> {
     let wind = wind_body(problem, s);
     let interaction = problem.interaction.load(
@@ -94,7 +94,7 @@ pub fn interaction_cg(
 }
 
 /// The free-flight (Newtonian) load about the cg (model.md §6.5).
-pub fn newtonian_cg(problem: &Problem, s: &BodyState) -> Result<Load, AeroError> {
+pub fn newtonian_cg(problem: &Problem, s: &impl Placement) -> Result<Load, AeroError> {
     let wind = wind_body(problem, s);
     let load = problem
         .free_surfaces
@@ -103,7 +103,7 @@ pub fn newtonian_cg(problem: &Problem, s: &BodyState) -> Result<Load, AeroError>
 }
 
 /// The load of one regime about the cg: only that model is evaluated.
-pub fn acting(problem: &Problem, regime: Regime, s: &BodyState) -> Result<Load, AeroError> {
+pub fn acting(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<Load, AeroError> {
     match regime {
         Regime::Interaction => Ok(interaction_cg(problem, s)?.1),
         Regime::FreeFlight => newtonian_cg(problem, s),

@@ -266,11 +266,12 @@ impl Problem {
         let attitude = match m.attitude.as_str() {
             "quaternion" => AttitudeForm::Quaternion,
             "euler313" => AttitudeForm::Euler313,
+            "planar" => AttitudeForm::Planar,
             other => {
                 return Err(bad(
                     "models.attitude",
                     other,
-                    "\"quaternion\" or \"euler313\"",
+                    "\"planar\", \"quaternion\" or \"euler313\"",
                 ))
             }
         };
@@ -290,6 +291,14 @@ impl Problem {
                 ))
             }
         };
+        // Each petal of an asymmetric discard moves out of its plane.
+        if discard == Discard::Asymmetric && attitude == AttitudeForm::Planar {
+            return Err(bad(
+                "models.attitude",
+                "planar",
+                "\"quaternion\" or \"euler313\" for simulation.discard = \"asymmetric\"",
+            ));
+        }
         let asymmetric = asymmetric_inputs(spec, discard, geometry.count)?;
 
         let s = &spec.solver;

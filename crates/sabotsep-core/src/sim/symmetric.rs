@@ -10,8 +10,9 @@ use super::problem::Problem;
 use super::trajectory::{EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
 use crate::dynamics::contact;
-use crate::dynamics::rigid_body::{derivative, renormalise};
-use crate::dynamics::state::BodyState;
+use crate::dynamics::planar::PlanarBody;
+use crate::dynamics::rigid_body::{derivative_of_checked, renormalise};
+use crate::dynamics::state::{AttitudeForm, BodyState, Placement};
 use crate::integrate::{
     self, Direction, EventSpec, OdeSystem, Options, RhsError, Solution, Status,
 };
@@ -97,16 +98,27 @@ impl<'a> FreePhase<'a> {
     /// The aerodynamic load and, on the rod, the contact's normal force
     /// (model.md §4.4): force in the rest frame, moment about the cg (body).
     fn applied(&self, y: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
-        let body = self.body(y)?;
-        let load = petal::acting(self.p, self.regime, &body).map_err(rhs_err)?;
+        match self.p.attitude {
+            AttitudeForm::Planar => self.applied_to(&PlanarBody::from_state(y).map_err(rhs_err)?),
+            _ => self.applied_to(&self.body(y)?),
+        }
+    }
+
+    /// `applied` for a body in either formulation (model.md §4.5).
+    fn applied_to(
+        &self,
+        body: &impl Placement,
+    ) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
+        let load = petal::acting(self.p, self.regime, body).map_err(rhs_err)?;
         let force = body.to_inertial(&load.force);
         if !self.on_rod {
             return Ok((force, load.moment, f64::NAN));
         }
-        let (c, n) = contact_geometry(self.p, &body);
+        let (c, n) = contact_geometry(self.p, body);
         let n_body = body.to_body(&n);
         let mp = &self.p.geometry.mass_properties;
-        let normal = contact::normal_force(mp, &body, &load.force, &load.moment, &c, &n_body);
+        let normal =
+            contact::normal_force(mp, &body.h_body(), &load.force, &load.moment, &c, &n_body);
         // The rod pushes only: a pulling contact has released.
         let push = normal.max(0.0);
         let moment = load.moment + push * c.cross(&n_body);
@@ -124,8 +136,9 @@ impl OdeSystem for FreePhase<'_> {
     }
 
     fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
+        // `applied` read y through `BodyState::unpack`, which checked it.
         let (force, moment, _) = self.applied(y)?;
-        derivative(
+        derivative_of_checked(
             self.p.attitude,
             &self.p.geometry.mass_properties,
             y,
@@ -177,9 +190,9 @@ impl OdeSystem for FreePhase<'_> {
 
 /// The contact point C − cg (body axes) and the rod's outward normal there
 /// (rest frame), model.md §7.3.
-fn contact_geometry(p: &Problem, body: &BodyState) -> (Vector3<f64>, Vector3<f64>) {
+fn contact_geometry(p: &Problem, body: &impl Placement) -> (Vector3<f64>, Vector3<f64>) {
     let c = p.pivot - p.geometry.cg;
-    let at = body.position + body.to_inertial(&c);
+    let at = body.position() + body.to_inertial(&c);
     let radial = Vector3::new(at.x, at.y, 0.0);
     let n = if radial.norm() > 0.0 {
         radial.normalize()
@@ -260,6 +273,9 @@ pub fn free_scales(p: &Problem) -> Vec<f64> {
     let l = p.geometry.underside.z1 - p.geometry.underside.z0;
     let v = l / p.end_time;
     let h = p.geometry.mass_properties.ixx / p.end_time;
+    if p.attitude == AttitudeForm::Planar {
+        return vec![l, l, v, v, 1.0, 1.0, h];
+    }
     let mut s = vec![l, l, l, v, v, v];
     s.extend(std::iter::repeat_n(1.0, p.attitude.state_len() - 9));
     s.extend([h, h, h]);
