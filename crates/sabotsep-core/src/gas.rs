@@ -5,6 +5,8 @@
 //! Free functions returning `Result<_, GasError>`: out-of-range input is a
 //! typed error carrying the offending value, never a NaN.
 
+mod weak_seed;
+
 use std::f64::consts::{FRAC_PI_2, PI};
 use thiserror::Error;
 
@@ -427,6 +429,9 @@ pub struct ShockStream {
     /// 1/(γ−1) and γ/(γ−1), the pitot and isentropic stagnation powers.
     pitot_power: GasExponent,
     isentropic_power: GasExponent,
+    /// The weak branch's sin²β against sin θ, seeding a Newton step at every
+    /// stage (unused unless built by `with_weak_table`).
+    weak_seeds: weak_seed::SeedTable,
 }
 
 impl ShockStream {
@@ -448,7 +453,71 @@ impl ShockStream {
             sin_max: max.deflection.sin(),
             pitot_power: GasExponent::new(1.0 / (g - 1.0)),
             isentropic_power: GasExponent::new(g / (g - 1.0)),
+            weak_seeds: weak_seed::SeedTable::unused(),
         })
+    }
+
+    /// The stream with the weak branch's seed table built: for a caller that
+    /// solves many weak shocks in it (a trajectory). Each interval is kept
+    /// only if seed and Newton step reproduce the closed form there to
+    /// 1e-14 relative at its quarter points (model.md §2.4).
+    pub fn with_weak_table(mach: f64, gamma: f64) -> Result<Self, GasError> {
+        let mut stream = Self::new(mach, gamma)?;
+        let closed = |sin_d: f64| stream.sin2_beta(sin_d * sin_d, ShockBranch::Weak);
+        let mut table = weak_seed::SeedTable::tabulate(stream.sin_max, |sin_d| {
+            let x = closed(sin_d);
+            (x, stream.weak_slope(sin_d, x))
+        });
+        for k in 0..weak_seed::INTERVALS {
+            let (lo, h) = table.interval(k);
+            let agrees = [0.0, 0.25, 0.5, 0.75, 1.0].iter().all(|&t| {
+                let sin_d = lo + t * h;
+                let fast = stream.newton_step(sin_d * sin_d, table.hermite(k, t));
+                let exact = closed(sin_d);
+                (fast - exact).abs() <= 1e-14 * exact
+            });
+            if agrees {
+                table.allow(k);
+            }
+        }
+        stream.weak_seeds = table;
+        Ok(stream)
+    }
+
+    /// Fraction of 0 ≤ sin θ ≤ sin θ_max where the weak branch is read from
+    /// the seed table (0 for a stream built by `new`).
+    pub fn weak_table_coverage(&self) -> f64 {
+        self.weak_seeds.coverage()
+    }
+
+    /// d(sin²β)/d(sin θ) on the weak branch, by implicit differentiation of
+    /// the cubic F(x, s) = 0, s = sin²θ: dx/ds = −F_s/F_x (NaN where two
+    /// roots merge; such intervals fail the table's check).
+    fn weak_slope(&self, sin_d: f64, x: f64) -> f64 {
+        let s2 = sin_d * sin_d;
+        let (b, c) = (self.b0 + self.b1 * s2, self.c0 + self.c1 * s2);
+        let f_x = (3.0 * x + 2.0 * b) * x + c;
+        let f_s = (self.b1 * x + self.c1) * x - self.d0;
+        -f_s / f_x * 2.0 * sin_d
+    }
+
+    /// One Newton step on the cubic at s = sin²θ from x0, kept in [1/M², x_max].
+    fn newton_step(&self, s2: f64, x0: f64) -> f64 {
+        let b = self.b0 + self.b1 * s2;
+        let c = self.c0 + self.c1 * s2;
+        let d = self.d0 * (1.0 - s2);
+        let f = ((x0 + b) * x0 + c) * x0 + d;
+        let df = (3.0 * x0 + 2.0 * b) * x0 + c;
+        (x0 - f / df).clamp(self.x_min, self.x_max)
+    }
+
+    /// Weak-branch sin²β at sin θ: the seed table and a Newton step where
+    /// the table holds, else the closed form.
+    fn weak_sin2_beta(&self, sin_d: f64, s2: f64) -> f64 {
+        match self.weak_seeds.at(sin_d) {
+            Some(x0) => self.newton_step(s2, x0),
+            None => self.sin2_beta(s2, ShockBranch::Weak),
+        }
     }
 
     /// The shock turning the stream by `deflection` rad: wave angle and jump.
@@ -490,7 +559,11 @@ impl ShockStream {
             });
         }
         let g = self.gamma;
-        let x = self.sin2_beta(sin_d * sin_d, branch);
+        let s2 = sin_d * sin_d;
+        let x = match branch {
+            ShockBranch::Weak => self.weak_sin2_beta(sin_d, s2),
+            ShockBranch::Strong => self.sin2_beta(s2, branch),
+        };
         let mn2 = self.normal_mach_sq(x);
         let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (mn2 - 1.0);
         // M2n² = N/D (normal shock); M2 = M2n / sin(β − θ), so M2² = N/E.
