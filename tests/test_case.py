@@ -259,12 +259,12 @@ def test_per_petal_lists_need_asymmetric_discard_and_one_value_per_petal():
 def test_attitude_follows_the_discard_and_planar_needs_symmetric():
     # Symmetric discard keeps the petal in its plane (model.md §4.5).
     symmetric = quiet_load("hvp_009").resolved()
-    assert symmetric.models.attitude == "planar"
     assert symmetric.core_dict()["models"]["attitude"] == "planar"
     chosen = quiet_load("hvp_009").with_overrides({"models.attitude": "quaternion"})
-    assert chosen.resolved().models.attitude == "quaternion"
-    asymmetric = quiet_load("hvp_009").with_overrides({"simulation.discard": "asymmetric"})
-    assert asymmetric.resolved().models.attitude == "quaternion"
+    assert chosen.resolved().core_dict()["models"]["attitude"] == "quaternion"
+    # unset, it stays unset when resolved: a resolved case may change its discard
+    asymmetric = symmetric.with_overrides({"simulation.discard": "asymmetric"})
+    assert asymmetric.resolved().core_dict()["models"]["attitude"] == "quaternion"
 
     def planar_asymmetric(d):
         d["simulation"]["discard"] = "asymmetric"
@@ -455,7 +455,9 @@ def test_toml_round_trip(name):
 def test_resolved_is_idempotent_and_fully_explicit():
     resolved = quiet_load("hvp_009").resolved()
     assert resolved.resolved() == resolved
-    assert all(value is not None for value in resolved.models.model_dump().values())
+    unset = {key for key, value in resolved.models.model_dump().items() if value is None}
+    # the attitude form alone stays unset: it follows the discard (model.md §4.5)
+    assert unset == {"attitude"}
     assert resolved.petal.count == 4 and resolved.petal.half_angle is not None
 
 

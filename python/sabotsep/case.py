@@ -574,7 +574,6 @@ class Case(_Section):
         for section in ("models", "solver"):
             for key, value in preset[section].items():
                 data[section].setdefault(key, value)
-        data["models"].setdefault("attitude", default_attitude(self.simulation.discard))
         petal = data["petal"]
         petal.setdefault("count", self.petal.petal_count())
         half_angle = Quantity(math.degrees(self.petal.half_angle_si()), "deg")
@@ -693,9 +692,11 @@ class Case(_Section):
                     "pulse",
                     "pulse_factor",
                     "underside_factor",
-                    "attitude",
                 )
             }
+            # unset, the attitude form follows the discard (it stays unset when
+            # resolved, so a resolved case can still change its discard)
+            | {"attitude": models.attitude or default_attitude(case.simulation.discard)}
             # the core's default is "paper"; sent only when another is chosen
             | ({} if models.interaction == "paper" else {"interaction": models.interaction}),
             "simulation": {"discard": case.simulation.discard},

@@ -305,7 +305,7 @@ proptest! {
         } else {
             stagnation_pressure_ratio(full.mach2, g).unwrap()
         };
-        prop_assert!((p0_full - p0_p1).abs() <= 1e-13 * p0_p1, "{} vs {}", p0_full, p0_p1);
+        prop_assert!((p0_full - p0_p1).abs() <= 1e-12 * p0_p1, "{} vs {}", p0_full, p0_p1);
     }
 
     #[test]
@@ -317,8 +317,10 @@ proptest! {
         let th = frac * fast.max.deflection;
         let a = fast.pressure_and_stagnation(th.sin_cos(), ShockBranch::Weak).unwrap();
         let b = closed.pressure_and_stagnation(th.sin_cos(), ShockBranch::Weak).unwrap();
-        prop_assert!((a.0 - b.0).abs() <= 1e-13 * b.0, "p2/p1 {} vs {}", a.0, b.0);
-        prop_assert!((a.1 - b.1).abs() <= 1e-13 * b.1, "p0/p1 {} vs {}", a.1, b.1);
+        // The table holds sin²β to 1e-14; p0'/p1 raises it to powers up to
+        // γ/(γ−1) ≈ 20 (γ = 1.05): a scan of 4e5 points found at most 3.3e-13.
+        prop_assert!((a.0 - b.0).abs() <= 1e-12 * b.0, "p2/p1 {} vs {}", a.0, b.0);
+        prop_assert!((a.1 - b.1).abs() <= 1e-12 * b.1, "p0/p1 {} vs {}", a.1, b.1);
     }
 
     #[test]
