@@ -73,6 +73,11 @@ impl MassProperties {
         self.inv_mass
     }
 
+    /// 1/Ixx, (kg·m²)⁻¹.
+    pub fn inv_ixx(&self) -> f64 {
+        self.inv_ixx
+    }
+
     /// The body-axis inertia tensor J (eq. 7).
     pub fn tensor(&self) -> Matrix3<f64> {
         Matrix3::new(

@@ -5,6 +5,7 @@
 use nalgebra::Vector3;
 
 use super::error::{check_finite, DynamicsError};
+use super::mass::MassProperties;
 use super::state::{AttitudeForm, Placement};
 
 /// The cg in the plane x = 0 and the turn θ about x, by cos θ and sin θ.
@@ -62,6 +63,27 @@ impl Placement for PlanarBody {
     fn h_body(&self) -> Vector3<f64> {
         Vector3::new(self.h_x, 0.0, 0.0)
     }
+
+    /// §4.4's formula in the plane (model.md §4.5): with c and n̂ in the y–z
+    /// plane, k = (c × n̂)_x and ω = (ω_x, 0, 0),
+    /// N = −(n̂·F/m + k M_x/Ixx − ω_x² n̂·c) / (1/m + k²/Ixx).
+    fn contact_normal_force(
+        &self,
+        mp: &MassProperties,
+        force_body: &Vector3<f64>,
+        moment_body: &Vector3<f64>,
+        contact_body: &Vector3<f64>,
+        normal_body: &Vector3<f64>,
+    ) -> f64 {
+        let (c, n) = (contact_body, normal_body);
+        let (inv_m, inv_ixx) = (mp.inv_mass(), mp.inv_ixx());
+        let k = c.y * n.z - c.z * n.y;
+        let omega_x = self.h_x * inv_ixx;
+        let compliance_inv = 1.0 / (inv_m + k * k * inv_ixx);
+        let free = (n.y * force_body.y + n.z * force_body.z) * inv_m + k * moment_body.x * inv_ixx
+            - omega_x * omega_x * (n.y * c.y + n.z * c.z);
+        -free * compliance_inv
+    }
 }
 
 #[cfg(test)]
@@ -92,6 +114,33 @@ mod tests {
             assert_eq!(Placement::position(&planar), full.position);
             assert_eq!(Placement::velocity(&planar), full.velocity);
             assert_eq!(Placement::h_body(&planar), full.h_body);
+        }
+    }
+
+    #[test]
+    fn the_planar_contact_force_is_the_general_one_in_the_plane() {
+        let mp = MassProperties::new(0.0456, 5.26e-5, 5.33e-5, 1.92e-6, 1.2e-6).unwrap();
+        for (i, theta) in [-0.3f64, 0.0, 0.2].into_iter().enumerate() {
+            let h_x = -1e-4 * (1.0 + i as f64);
+            let (w, x) = ((0.5 * theta).cos(), (0.5 * theta).sin());
+            let body = PlanarBody::from_state(&[0.01, -0.02, 3.0, -1.0, w, x, h_x]).unwrap();
+            let force = Vector3::new(0.0, 40.0 - 30.0 * i as f64, -15.0);
+            let moment = Vector3::new(-0.8 + 0.5 * i as f64, 0.0, 0.0);
+            let c = Vector3::new(0.0, -0.006, -0.04);
+            let n = Vector3::new(0.0, theta.cos(), -theta.sin());
+            let planar = body.contact_normal_force(&mp, &force, &moment, &c, &n);
+            let general = crate::dynamics::contact::normal_force(
+                &mp,
+                &Placement::h_body(&body),
+                &force,
+                &moment,
+                &c,
+                &n,
+            );
+            assert!(
+                (planar - general).abs() <= 1e-13 * general.abs(),
+                "{planar} {general}"
+            );
         }
     }
 

@@ -196,6 +196,27 @@ pub trait Placement {
     fn to_body(&self, v_inertial: &Vector3<f64>) -> Vector3<f64>;
     /// Angular momentum about the cg, body components.
     fn h_body(&self) -> Vector3<f64>;
+
+    /// The normal force of a contact at body point `contact_body` (from the
+    /// cg) with unit normal `normal_body`, under a force through the cg and a
+    /// moment about it, all body axes (model.md §4.4).
+    fn contact_normal_force(
+        &self,
+        mp: &MassProperties,
+        force_body: &Vector3<f64>,
+        moment_body: &Vector3<f64>,
+        contact_body: &Vector3<f64>,
+        normal_body: &Vector3<f64>,
+    ) -> f64 {
+        super::contact::normal_force(
+            mp,
+            &self.h_body(),
+            force_body,
+            moment_body,
+            contact_body,
+            normal_body,
+        )
+    }
 }
 
 impl Placement for BodyState {

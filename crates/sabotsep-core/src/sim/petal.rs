@@ -32,8 +32,29 @@ impl PetalLoads {
 /// the rod along z; the cg sits at `cg` from O in body axes).
 pub fn gap_of(problem: &Problem, s: &impl Placement, point_o: &Vector3<f64>) -> f64 {
     let p = s.position() + s.to_inertial(&(point_o - problem.geometry.cg));
-    // Positions are centimetres: no need for hypot's overflow care.
-    (p.x * p.x + p.y * p.y).sqrt() - problem.rod_radius
+    radius_of(&p) - problem.rod_radius
+}
+
+/// Distance of a rest-frame point from the rod axis. A point in the plane
+/// x = 0 (every point of a planar-form petal's meridian) needs no square
+/// root; positions are centimetres, so no need for hypot's overflow care.
+pub fn radius_of(p: &Vector3<f64>) -> f64 {
+    if p.x == 0.0 {
+        p.y.abs()
+    } else {
+        (p.x * p.x + p.y * p.y).sqrt()
+    }
+}
+
+/// The rod's outward normal at a rest-frame point: the radial unit vector
+/// (+y on the axis itself).
+pub fn rod_normal_at(p: &Vector3<f64>) -> Vector3<f64> {
+    let r = radius_of(p);
+    if r > 0.0 {
+        Vector3::new(p.x / r, p.y / r, 0.0)
+    } else {
+        Vector3::y()
+    }
 }
 
 /// Smallest gap between the underside and the rod: the underside's meridian

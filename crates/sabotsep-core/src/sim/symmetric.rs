@@ -9,7 +9,6 @@ use super::petal;
 use super::problem::Problem;
 use super::trajectory::{EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
-use crate::dynamics::contact;
 use crate::dynamics::planar::PlanarBody;
 use crate::dynamics::rigid_body::{derivative_of_checked, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState, Placement};
@@ -117,8 +116,7 @@ impl<'a> FreePhase<'a> {
         let (c, n) = contact_geometry(self.p, body);
         let n_body = body.to_body(&n);
         let mp = &self.p.geometry.mass_properties;
-        let normal =
-            contact::normal_force(mp, &body.h_body(), &load.force, &load.moment, &c, &n_body);
+        let normal = body.contact_normal_force(mp, &load.force, &load.moment, &c, &n_body);
         // The rod pushes only: a pulling contact has released.
         let push = normal.max(0.0);
         let moment = load.moment + push * c.cross(&n_body);
@@ -193,13 +191,7 @@ impl OdeSystem for FreePhase<'_> {
 fn contact_geometry(p: &Problem, body: &impl Placement) -> (Vector3<f64>, Vector3<f64>) {
     let c = p.pivot - p.geometry.cg;
     let at = body.position() + body.to_inertial(&c);
-    let radial = Vector3::new(at.x, at.y, 0.0);
-    let n = if radial.norm() > 0.0 {
-        radial.normalize()
-    } else {
-        Vector3::y()
-    };
-    (c, n)
+    (c, petal::rod_normal_at(&at))
 }
 
 /// Collects samples, steps and events across phases.
