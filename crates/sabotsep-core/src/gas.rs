@@ -405,6 +405,31 @@ pub fn oblique_shock(
     ShockStream::new(mach, gamma)?.shock(deflection, branch)
 }
 
+/// A flow deflection θ by sin θ, cos θ and sin²θ. The square comes with them
+/// because a caller may have a shorter route to it than squaring the sine
+/// (the scoop's, from the unnormalised wind; model.md §6.4.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turn {
+    pub sin: f64,
+    pub cos: f64,
+    pub sin2: f64,
+}
+
+impl Turn {
+    pub fn new(angle: f64) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Self::from_sin_cos(sin, cos)
+    }
+
+    pub fn from_sin_cos(sin: f64, cos: f64) -> Self {
+        Self {
+            sin,
+            cos,
+            sin2: sin * sin,
+        }
+    }
+}
+
 /// Attached oblique shocks in one stream. M and γ are fixed, so the cubic
 /// in x = sin²β, x³ + b x² + c x + d = 0, has coefficients affine in
 /// s = sin²θ (b = b0 + b1 s, c = c0 + c1 s, d = d0 (1 − s)) and a maximum
@@ -463,17 +488,18 @@ impl ShockStream {
     /// 1e-14 relative at its quarter points (model.md §2.4).
     pub fn with_weak_table(mach: f64, gamma: f64) -> Result<Self, GasError> {
         let mut stream = Self::new(mach, gamma)?;
-        let closed = |sin_d: f64| stream.sin2_beta(sin_d * sin_d, ShockBranch::Weak);
-        let mut table = weak_seed::SeedTable::tabulate(stream.sin_max, |sin_d| {
-            let x = closed(sin_d);
-            (x, stream.weak_slope(sin_d, x))
+        let closed = |s2: f64| stream.sin2_beta(s2, ShockBranch::Weak);
+        let s2_max = stream.sin_max * stream.sin_max;
+        let mut table = weak_seed::SeedTable::tabulate(s2_max, |s2| {
+            let x = closed(s2);
+            (x, stream.weak_slope(s2, x))
         });
         for k in 0..weak_seed::INTERVALS {
             let (lo, h) = table.interval(k);
             let agrees = [0.0, 0.25, 0.5, 0.75, 1.0].iter().all(|&t| {
-                let sin_d = lo + t * h;
-                let fast = stream.newton_step(sin_d * sin_d, table.hermite(k, t));
-                let exact = closed(sin_d);
+                let s2 = lo + t * h;
+                let fast = stream.newton_step(s2, table.hermite(k, t));
+                let exact = closed(s2);
                 (fast - exact).abs() <= 1e-14 * exact
             });
             if agrees {
@@ -490,15 +516,14 @@ impl ShockStream {
         self.weak_seeds.coverage()
     }
 
-    /// d(sin²β)/d(sin θ) on the weak branch, by implicit differentiation of
-    /// the cubic F(x, s) = 0, s = sin²θ: dx/ds = −F_s/F_x (NaN where two
-    /// roots merge; such intervals fail the table's check).
-    fn weak_slope(&self, sin_d: f64, x: f64) -> f64 {
-        let s2 = sin_d * sin_d;
+    /// d(sin²β)/d(sin²θ) on the weak branch, by implicit differentiation
+    /// of the cubic F(x, s) = 0, s = sin²θ: dx/ds = −F_s/F_x (infinite or
+    /// NaN where two roots merge; such intervals fail the table's check).
+    fn weak_slope(&self, s2: f64, x: f64) -> f64 {
         let (b, c) = (self.b0 + self.b1 * s2, self.c0 + self.c1 * s2);
         let f_x = (3.0 * x + 2.0 * b) * x + c;
         let f_s = (self.b1 * x + self.c1) * x - self.d0;
-        -f_s / f_x * 2.0 * sin_d
+        -f_s / f_x
     }
 
     /// One Newton step on the cubic at s = sin²θ from x0, kept in [1/M², x_max].
@@ -513,8 +538,8 @@ impl ShockStream {
 
     /// Weak-branch sin²β at sin θ: the seed table and a Newton step where
     /// the table holds, else the closed form.
-    fn weak_sin2_beta(&self, sin_d: f64, s2: f64) -> f64 {
-        match self.weak_seeds.at(sin_d) {
+    fn weak_sin2_beta(&self, s2: f64) -> f64 {
+        match self.weak_seeds.at(s2) {
             Some(x0) => self.newton_step(s2, x0),
             None => self.sin2_beta(s2, ShockBranch::Weak),
         }
@@ -543,9 +568,10 @@ impl ShockStream {
     /// gives the pitot pressure's power base instead of three in series.
     pub fn pressure_and_stagnation(
         &self,
-        (sin_d, cos_d): (f64, f64),
+        turn: Turn,
         branch: ShockBranch,
     ) -> Result<(f64, f64), GasError> {
+        let (sin_d, cos_d) = (turn.sin, turn.cos);
         if !(sin_d.is_finite() && sin_d >= 0.0 && cos_d.is_finite() && cos_d >= 0.0) {
             return Err(GasError::InvalidDeflection {
                 deflection: sin_d.atan2(cos_d),
@@ -559,9 +585,9 @@ impl ShockStream {
             });
         }
         let g = self.gamma;
-        let s2 = sin_d * sin_d;
+        let s2 = turn.sin2;
         let x = match branch {
-            ShockBranch::Weak => self.weak_sin2_beta(sin_d, s2),
+            ShockBranch::Weak => self.weak_sin2_beta(s2),
             ShockBranch::Strong => self.sin2_beta(s2, branch),
         };
         let mn2 = self.normal_mach_sq(x);

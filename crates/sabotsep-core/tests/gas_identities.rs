@@ -282,7 +282,7 @@ proptest! {
         // 44, 128, 132).
         let stream = ShockStream::with_weak_table(m, g).unwrap();
         let th = frac * stream.max.deflection;
-        let (p2_p1, p0_p1) = stream.pressure_and_stagnation(th.sin_cos(), ShockBranch::Weak).unwrap();
+        let (p2_p1, p0_p1) = stream.pressure_and_stagnation(Turn::new(th), ShockBranch::Weak).unwrap();
         let b = beta_by_bisection(m, th, g, true);
         let mn2 = (m * b.sin()).powi(2);
         let p_ref = (2.0 * g * mn2 - (g - 1.0)) / (g + 1.0);
@@ -315,8 +315,8 @@ proptest! {
         let fast = ShockStream::with_weak_table(m, g).unwrap();
         let closed = ShockStream::new(m, g).unwrap();
         let th = frac * fast.max.deflection;
-        let a = fast.pressure_and_stagnation(th.sin_cos(), ShockBranch::Weak).unwrap();
-        let b = closed.pressure_and_stagnation(th.sin_cos(), ShockBranch::Weak).unwrap();
+        let a = fast.pressure_and_stagnation(Turn::new(th), ShockBranch::Weak).unwrap();
+        let b = closed.pressure_and_stagnation(Turn::new(th), ShockBranch::Weak).unwrap();
         // The table holds sin²β to 1e-14; p0'/p1 raises it to powers up to
         // γ/(γ−1) ≈ 20 (γ = 1.05): a scan of 4e5 points found at most 3.3e-13.
         prop_assert!((a.0 - b.0).abs() <= 1e-12 * b.0, "p2/p1 {} vs {}", a.0, b.0);

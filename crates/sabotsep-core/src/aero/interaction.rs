@@ -15,7 +15,7 @@ use super::underside::{
     CornerExpansion, UndersideInputs, UndersideModel, UndersidePressure, UndersideRegime,
 };
 use super::{AeroError, Load};
-use crate::gas::ShockBranch;
+use crate::gas::{ShockBranch, Turn};
 use crate::geometry::{ConicalStrip, SideFace};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -78,10 +78,14 @@ pub fn deflection(theta: f64, alpha: f64) -> f64 {
 /// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)|. δ lies in [−π/2, π/2],
 /// where sin δ is increasing: comparing sin δ decides what comparing δ would
 /// (model.md §6.4.1).
-fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> (f64, f64) {
+fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> Turn {
     let sin_d = strip.sin_theta * pitch.cos - strip.cos_theta * pitch.sin;
     let cos_d = (strip.cos_theta * pitch.cos + strip.sin_theta * pitch.sin).abs();
-    (sin_d, cos_d)
+    Turn {
+        sin: sin_d,
+        cos: cos_d,
+        sin2: pitch.sin2_turn((strip.sin_theta, strip.cos_theta)),
+    }
 }
 
 /// Scoop pressures by the 1-, 2- and 3-segment logic of paper §3.3
@@ -117,16 +121,16 @@ pub fn scoop_pressures(
     };
     match n {
         1 | 2 => {
-            let (sin_d, cos_d) = deflection_trig(&strips[n - 1], pitch);
-            if sin_d > flow.shocks.sin_max_deflection() {
+            let turn = deflection_trig(&strips[n - 1], pitch);
+            if turn.sin > flow.shocks.sin_max_deflection() {
                 return whole_detached();
             }
             // Attached on the outer segment, or an expansion (δ ≤ 0) which we
             // load at p∞ (model.md §6.4.1).
-            let (p_outer, p0_corner) = if sin_d > 0.0 {
+            let (p_outer, p0_corner) = if turn.sin > 0.0 {
                 let (p2_p1, p0_p1) = flow
                     .shocks
-                    .pressure_and_stagnation((sin_d, cos_d), ShockBranch::Weak)?;
+                    .pressure_and_stagnation(turn, ShockBranch::Weak)?;
                 (p_inf * p2_p1, p_inf * p0_p1)
             } else {
                 (p_inf, flow.pitot)
@@ -379,9 +383,10 @@ mod tests {
             let prepared = PreparedStrip::new(&strip, 0.7).unwrap();
             for j in -9..=9 {
                 let pitch = Pitch::new(0.17 * f64::from(j));
-                let (s, c) = deflection_trig(&prepared, &pitch);
+                let t = deflection_trig(&prepared, &pitch);
                 let (s_ref, c_ref) = deflection(theta, 0.17 * f64::from(j)).sin_cos();
-                assert!((s - s_ref).abs() < 1e-14 && (c - c_ref).abs() < 1e-14);
+                assert!((t.sin - s_ref).abs() < 1e-14 && (t.cos - c_ref).abs() < 1e-14);
+                assert!((t.sin2 - s_ref * s_ref).abs() < 1e-14);
             }
         }
     }

@@ -5,28 +5,43 @@
 
 use nalgebra::Vector3;
 
-/// An aerodynamic pitch α by its sine and cosine (sin² + cos² = 1).
+/// An aerodynamic pitch α by its sine and cosine (sin² + cos² = 1), with
+/// the wind components they were normalised from and 1/|w|²: squared sines
+/// of deflections follow from those without the normalising square root
+/// (model.md §6.4.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pitch {
     pub sin: f64,
     pub cos: f64,
+    /// |w| sin α and |w| cos α.
+    scaled: (f64, f64),
+    /// 1/|w|².
+    inv_norm2: f64,
 }
 
 impl Pitch {
     pub fn new(angle: f64) -> Self {
         let (sin, cos) = angle.sin_cos();
-        Self { sin, cos }
+        Self {
+            sin,
+            cos,
+            scaled: (sin, cos),
+            inv_norm2: 1.0,
+        }
     }
 
     /// The pitch of a wind of body components (·, w_y, w_z):
     /// α = atan2(w_y, −w_z), its sine and cosine by normalising (model.md §6.4.1).
     pub fn of_wind(wind: &Vector3<f64>) -> Self {
         // Wind speeds are far from overflow: no need for hypot's care.
-        let norm = (wind.y * wind.y + wind.z * wind.z).sqrt();
+        let norm2 = wind.y * wind.y + wind.z * wind.z;
+        let norm = norm2.sqrt();
         if norm > 0.0 {
             Self {
                 sin: wind.y / norm,
                 cos: -wind.z / norm,
+                scaled: (wind.y, -wind.z),
+                inv_norm2: 1.0 / norm2,
             }
         } else {
             Self::new(0.0)
@@ -36,6 +51,14 @@ impl Pitch {
     /// α in (−π, π], rad.
     pub fn angle(&self) -> f64 {
         self.sin.atan2(self.cos)
+    }
+
+    /// sin²(θ − α) for a surface of angle θ given by (sin θ, cos θ):
+    /// (sin θ w_cos − cos θ w_sin)² / |w|², no square root.
+    pub fn sin2_turn(&self, (sin_t, cos_t): (f64, f64)) -> f64 {
+        let (ws, wc) = self.scaled;
+        let d = sin_t * wc - cos_t * ws;
+        d * d * self.inv_norm2
     }
 }
 
