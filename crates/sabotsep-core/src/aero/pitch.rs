@@ -81,6 +81,18 @@ mod tests {
     }
 
     #[test]
+    fn squared_turn_from_the_raw_wind_is_the_squared_sine() {
+        for (wy, wz) in [(0.0, -2600.0), (150.0, -2590.0), (-40.0, -1.0)] {
+            let p = Pitch::of_wind(&Vector3::new(0.0, wy, wz));
+            for theta in [0.3, 1.57, 2.79] {
+                let want = (theta - p.angle()).sin().powi(2);
+                let got = p.sin2_turn((f64::sin(theta), f64::cos(theta)));
+                assert!((got - want).abs() < 1e-14, "{got} {want}");
+            }
+        }
+    }
+
+    #[test]
     fn angle_round_trips() {
         for i in -30..=30 {
             let a = 0.1 * f64::from(i);
