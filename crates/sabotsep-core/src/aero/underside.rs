@@ -272,46 +272,55 @@ impl UndersidePressure {
     }
 
     /// (∫ p ds, ∫ p s ds) from s0 to s1 in closed form: the base level over
-    /// the interval, plus the excess over each linear half of the triangle
-    /// clipped to it.
+    /// the interval plus the pulse's height times the unit triangle's
+    /// moments. Those depend on the span only, so they are ready before the
+    /// pressures are (model.md §6.3.5).
     pub fn moments(&self, s0: f64, s1: f64) -> (f64, f64) {
         if s1 < s0 {
             let (a, b) = self.moments(s1, s0);
             return (-a, -b);
         }
-        let (base, excess) = match *self {
-            UndersidePressure::Uniform { pressure } => (pressure, None),
+        let (w0, w1) = (s1 - s0, 0.5 * (s1 * s1 - s0 * s0));
+        match *self {
+            UndersidePressure::Uniform { pressure } => (pressure * w0, pressure * w1),
             UndersidePressure::Triangular {
                 base,
                 peak,
                 start,
                 end,
-            } => (base, Some((peak - base, start, end))),
-        };
-        let mut m0 = base * (s1 - s0);
-        let mut m1 = base * 0.5 * (s1 * s1 - s0 * s0);
-        if let Some((height, start, end)) = excess {
-            let mid = 0.5 * (start + end);
-            if start >= s0 && end <= s1 {
-                // The whole triangle lies inside: its area and first moment.
-                let area = 0.5 * (end - start) * height;
-                return (m0 + area, m1 + area * mid);
-            }
-            // The excess over the base: height at mid, zero at start and end.
-            let slope = height / (mid - start);
-            let tri = |s: f64| (height - slope * (s - mid).abs()).max(0.0);
-            for (a, b) in [(start, mid), (mid, end)] {
-                let (x0, x1) = (a.max(s0), b.min(s1));
-                if x1 > x0 && height != 0.0 {
-                    let (e0, e1) = (tri(x0), tri(x1));
-                    let w = x1 - x0;
-                    m0 += 0.5 * w * (e0 + e1);
-                    m1 += w / 6.0 * (e0 * (2.0 * x0 + x1) + e1 * (x0 + 2.0 * x1));
-                }
+            } => {
+                let (a, b) = unit_triangle_moments(start, end, s0, s1);
+                let height = peak - base;
+                (base * w0 + height * a, base * w1 + height * b)
             }
         }
-        (m0, m1)
     }
+}
+
+/// (∫ τ ds, ∫ τ s ds) over [s0, s1] (s0 ≤ s1) of the unit triangle τ on
+/// [start, end], 1 at the midpoint and 0 at the ends: the whole triangle's
+/// area and first moment when it lies inside, else the trapezoid rule on
+/// each of its linear halves clipped to the interval (exact for a linear
+/// integrand).
+fn unit_triangle_moments(start: f64, end: f64, s0: f64, s1: f64) -> (f64, f64) {
+    let mid = 0.5 * (start + end);
+    if start >= s0 && end <= s1 {
+        let area = 0.5 * (end - start);
+        return (area, area * mid);
+    }
+    let half = mid - start;
+    let tau = |s: f64| (1.0 - (s - mid).abs() / half).max(0.0);
+    let (mut a, mut b) = (0.0, 0.0);
+    for (lo, hi) in [(start, mid), (mid, end)] {
+        let (x0, x1) = (lo.max(s0), hi.min(s1));
+        if x1 > x0 {
+            let (e0, e1) = (tau(x0), tau(x1));
+            let w = x1 - x0;
+            a += 0.5 * w * (e0 + e1);
+            b += w / 6.0 * (e0 * (2.0 * x0 + x1) + e1 * (x0 + 2.0 * x1));
+        }
+    }
+    (a, b)
 }
 
 // ---------------------------------------------------------------- choking
