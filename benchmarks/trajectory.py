@@ -64,7 +64,8 @@ def main() -> None:
         ("core full simulation", t_sim, result["n_steps"], result["n_fevals"]),
     ]
     print(f"hvp_009, rtol {RTOL:g}, atol {ATOL:g} (scaled), t_end {t_end:g} s")
-    print(f"max step {max_step:g} s (the case's), no events")
+    attitude = case.core_dict()["models"]["attitude"]
+    print(f"max step {max_step:g} s (the case's), no events, {len(y0)} states ({attitude} form)")
     print(f"{'':32s} {'time':>10s} {'steps':>6s} {'f-evals':>8s} {'per f-eval':>11s}")
     for name, secs, steps, nfev in rows:
         per_eval = secs / nfev * 1e6
