@@ -38,8 +38,9 @@ pub fn derivative(
     derivative_of_checked(form, mp, y, force_inertial, moment_body, dydt)
 }
 
-/// [`derivative`] for a state already read by `BodyState::unpack` (length,
-/// finiteness and |q| > 0 checked there) and buffers of the form's length.
+/// [`derivative`] for a state already read by `BodyState::unpack` or
+/// `PlanarBody::from_state` (length, finiteness and |q| > 0 checked there)
+/// and buffers of the form's length.
 /// A non-finite load shows as a non-finite derivative, which the integrator
 /// refuses at every stage (model.md §3.3).
 pub(crate) fn derivative_of_checked(

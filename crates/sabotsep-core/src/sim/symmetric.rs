@@ -134,7 +134,8 @@ impl OdeSystem for FreePhase<'_> {
     }
 
     fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
-        // `applied` read y through `BodyState::unpack`, which checked it.
+        // `applied` read y through `BodyState::unpack` or
+        // `PlanarBody::from_state`, which checked it.
         let (force, moment, _) = self.applied(y)?;
         derivative_of_checked(
             self.p.attitude,
