@@ -592,20 +592,21 @@ impl ShockStream {
         };
         let mn2 = self.normal_mach_sq(x);
         let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (mn2 - 1.0);
-        // M2n² = N/D (normal shock); M2 = M2n / sin(β − θ), so M2² = N/E.
+        // M2² = P/Q without a square root (model.md §2.4): M2n² = n/d, and
+        // continuity gives sin²(β − θ) through tan(β − θ) = (ρ1/ρ2) tan β.
         let n = (g - 1.0) * mn2 + 2.0;
         let d = 2.0 * g * mn2 - (g - 1.0);
-        let turned = x.sqrt() * cos_d - (1.0 - x).sqrt() * sin_d;
-        let e = if turned > 0.0 { d * turned * turned } else { d };
-        let p0_p2 = if n > e {
+        let big_g = (g + 1.0) * (g + 1.0) * self.mach * self.mach * mn2;
+        let (p, q) = (big_g * (1.0 - x) + n * n, d * n);
+        let p0_p2 = if p > q {
             // Rayleigh pitot: a (a b)^(1/(γ−1)) with a = (γ+1)M2²/2,
-            // b = (γ+1)/(2γM2² − (γ−1)), so a b = (γ+1)²/2 · N/(2γN − (γ−1)E).
-            let a = 0.5 * (g + 1.0) * n / e;
-            let ab = 0.5 * (g + 1.0) * (g + 1.0) * n / (2.0 * g * n - (g - 1.0) * e);
+            // b = (γ+1)/(2γM2² − (γ−1)), so a b = (γ+1)²/2 · P/(2γP − (γ−1)Q).
+            let a = 0.5 * (g + 1.0) * p / q;
+            let ab = 0.5 * (g + 1.0) * (g + 1.0) * p / (2.0 * g * p - (g - 1.0) * q);
             a * self.pitot_power.pow(ab)
         } else {
             // Isentropic: (1 + (γ−1)/2 M2²)^(γ/(γ−1)).
-            self.isentropic_power.pow(1.0 + 0.5 * (g - 1.0) * n / e)
+            self.isentropic_power.pow(1.0 + 0.5 * (g - 1.0) * p / q)
         };
         Ok((p2_p1, p2_p1 * p0_p2))
     }
