@@ -99,15 +99,21 @@ pub fn scoop_pressures(
     let p_inf = flow.free.pressure;
     let sonic = flow.sonic_pressure_ratio;
     let n = strips.len();
+    // Either law is proportional to its stagnation pressure: the law at unit
+    // pressure is formed apart from it (no division waits on the shock).
     let detached = |r_in: f64, r_out: f64, p_stag: f64| -> Result<RadialPressure, AeroError> {
-        let p_star = p_stag * sonic;
-        let law = match shape {
-            DetachedShape::Linear => RadialPressure::linear(r_in, p_star, r_out, p_stag)?,
+        let unit = match shape {
+            DetachedShape::Linear => RadialPressure::linear(r_in, sonic, r_out, 1.0)?,
             DetachedShape::Parabolic => {
-                RadialPressure::stagnation_to_sonic(r_in, r_out, p_stag, p_star)?
+                RadialPressure::stagnation_to_sonic(r_in, r_out, 1.0, sonic)?
             }
         };
-        Ok(gauge(law, p_inf))
+        let [a0, a1, a2] = unit.coeffs;
+        Ok(RadialPressure::polynomial([
+            a0 * p_stag - p_inf,
+            a1 * p_stag,
+            a2 * p_stag,
+        ])?)
     };
     let constant = |p: f64| RadialPressure::constant(p - p_inf);
     let whole_detached = || -> Result<ScoopPressures, AeroError> {
@@ -155,12 +161,6 @@ pub fn scoop_pressures(
             corner_stagnation: flow.pitot,
         }),
     }
-}
-
-fn gauge(law: RadialPressure, p_inf: f64) -> RadialPressure {
-    let mut c = law.coeffs;
-    c[0] -= p_inf;
-    RadialPressure { coeffs: c }
 }
 
 /// Where the petal is relative to the rod, as the interaction model needs it.
