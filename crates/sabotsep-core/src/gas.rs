@@ -90,11 +90,22 @@ impl GasExponent {
 
     pub(crate) fn pow(self, x: f64) -> f64 {
         match self {
-            Self::Whole(k) => x.powi(k),
+            Self::Whole(k) => int_pow(x, k),
             // x^k and √x are independent: their latencies overlap.
-            Self::HalfOver(k) => x.powi(k) * x.sqrt(),
+            Self::HalfOver(k) => int_pow(x, k) * x.sqrt(),
             Self::Real(e) => x.powf(e),
         }
+    }
+}
+
+/// x^k with the small powers multiplied out in line: the same products as
+/// `powi`'s repeated squaring, which is a library call.
+fn int_pow(x: f64, k: i32) -> f64 {
+    match k {
+        1 => x,
+        2 => x * x,
+        3 => x * (x * x),
+        _ => x.powi(k),
     }
 }
 
