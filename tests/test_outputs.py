@@ -156,6 +156,8 @@ def test_summary_json_carries_case_models_and_version(tmp_path):
     assert summary["free_flight_t_s"] == 1e-3
     assert summary["error"].startswith("step size underflow")
     assert summary["models"]["scoop_geometry"] == "segments"
+    # the attitude form as run, though the resolved case leaves it unset
+    assert summary["models"]["attitude"] == "planar"
     assert summary["solver"]["method"] == "rkf78"
     assert Case.from_dict(summary["case"]) == case.resolved()
     assert tomllib.loads(paths["case.toml"].read_text()) == summary["case"]

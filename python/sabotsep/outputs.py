@@ -38,7 +38,9 @@ def write_run(
         **result.summary,
         "error": result.error,
         "sabotsep_version": __version__,
-        "models": resolved.to_dict()["models"],
+        # the attitude form as run (unset in the case, it follows the discard)
+        "models": resolved.to_dict()["models"]
+        | {"attitude": resolved.core_dict()["models"]["attitude"]},
         "solver": {
             "method": resolved.solver.method,
             "controller": resolved.solver.controller,
