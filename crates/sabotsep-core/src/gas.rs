@@ -293,20 +293,13 @@ pub struct ShockJump {
 }
 
 /// The Rankine–Hugoniot jump for normal Mach number `mn` >= 1.
-/// p2/p1 and the downstream Mach number of a normal shock at upstream M²
-/// `m2` (model.md §2.2), written so that both are exactly 1 at M = 1.
-fn normal_pressure_and_mach(m2: f64, g: f64) -> (f64, f64) {
-    let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
-    let mach2 = (((g - 1.0) * m2 + 2.0) / (2.0 * g * m2 - (g - 1.0))).sqrt();
-    (p2_p1, mach2)
-}
-
 fn normal_jump(mn: f64, gamma: f64) -> ShockJump {
     let m2 = mn * mn;
     let g = gamma;
     // Written so that every ratio is exactly 1 at M = 1 (model.md §2.2: the
     // cautionary precedence bug gave ρ2/ρ1 = 1.6 there).
-    let (p2_p1, mach2) = normal_pressure_and_mach(m2, g);
+    let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (m2 - 1.0);
+    let mach2 = (((g - 1.0) * m2 + 2.0) / (2.0 * g * m2 - (g - 1.0))).sqrt();
     let rho2_rho1 = (g + 1.0) * m2 / ((g - 1.0) * m2 + 2.0);
     let t2_t1 = p2_p1 / rho2_rho1;
     // p02/p01 = (ρ2/ρ1)^(γ/(γ−1)) (p1/p2)^(1/(γ−1)).
@@ -429,10 +422,6 @@ pub struct Turn {
 impl Turn {
     pub fn new(angle: f64) -> Self {
         let (sin, cos) = angle.sin_cos();
-        Self::from_sin_cos(sin, cos)
-    }
-
-    pub fn from_sin_cos(sin: f64, cos: f64) -> Self {
         Self {
             sin,
             cos,
@@ -465,8 +454,8 @@ pub struct ShockStream {
     /// 1/(γ−1) and γ/(γ−1), the pitot and isentropic stagnation powers.
     pitot_power: GasExponent,
     isentropic_power: GasExponent,
-    /// The weak branch's sin²β against sin θ, seeding a Newton step at every
-    /// stage (unused unless built by `with_weak_table`).
+    /// The weak branch's sin²β against sin²θ, seeding a Newton step at
+    /// every stage (unused unless built by `with_weak_table`).
     weak_seeds: weak_seed::SeedTable,
 }
 
@@ -496,7 +485,7 @@ impl ShockStream {
     /// The stream with the weak branch's seed table built: for a caller that
     /// solves many weak shocks in it (a trajectory). Each interval is kept
     /// only if seed and Newton step reproduce the closed form there to
-    /// 1e-14 relative at its quarter points (model.md §2.4).
+    /// 1e-14 relative at its ends and quarter points (model.md §2.4).
     pub fn with_weak_table(mach: f64, gamma: f64) -> Result<Self, GasError> {
         let mut stream = Self::new(mach, gamma)?;
         let closed = |s2: f64| stream.sin2_beta(s2, ShockBranch::Weak);
@@ -521,8 +510,8 @@ impl ShockStream {
         Ok(stream)
     }
 
-    /// Fraction of 0 ≤ sin θ ≤ sin θ_max where the weak branch is read from
-    /// the seed table (0 for a stream built by `new`).
+    /// Fraction of the intervals of 0 ≤ sin²θ ≤ sin²θ_max where the weak
+    /// branch is read from the seed table (0 for a stream built by `new`).
     pub fn weak_table_coverage(&self) -> f64 {
         self.weak_seeds.coverage()
     }
@@ -547,8 +536,8 @@ impl ShockStream {
         (x0 - f / df).clamp(self.x_min, self.x_max)
     }
 
-    /// Weak-branch sin²β at sin θ: the seed table and a Newton step where
-    /// the table holds, else the closed form.
+    /// Weak-branch sin²β at sin²θ = `s2`: the seed table and a Newton step
+    /// where the table holds, else the closed form.
     fn weak_sin2_beta(&self, s2: f64) -> f64 {
         match self.weak_seeds.at(s2) {
             Some(x0) => self.newton_step(s2, x0),
@@ -573,10 +562,11 @@ impl ShockStream {
     /// Only p2/p1 and p0'/p1, the stagnation pressure of the turned stream
     /// (the pitot pressure behind a normal shock if M2 > 1, isentropic if
     /// not), per unit upstream static pressure: what the scoop model needs at
-    /// every stage (model.md §2.4). The deflection comes as its sine and
-    /// cosine, which the caller has (0 ≤ θ ≤ θ_max, so sin θ ≤ sin θ_max
-    /// decides attachment). Written with M2² = N/E so that one division
-    /// gives the pitot pressure's power base instead of three in series.
+    /// every stage (model.md §2.4). The deflection comes as its sine, cosine
+    /// and squared sine, which the caller has (0 ≤ θ ≤ θ_max, so
+    /// sin θ ≤ sin θ_max decides attachment). Written with M2² = P/Q from
+    /// continuity, so that one division and no square root gives the pitot
+    /// pressure's power base.
     pub fn pressure_and_stagnation(
         &self,
         turn: Turn,

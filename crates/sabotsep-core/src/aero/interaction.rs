@@ -73,9 +73,10 @@ pub fn deflection(theta: f64, alpha: f64) -> f64 {
     }
 }
 
-/// The sine and cosine of the deflection at a prepared segment, from the
-/// segment's and the pitch's (no trigonometric call): δ = asin(sin(θ − α)),
-/// so sin δ = sin(θ − α) and cos δ = |cos(θ − α)|. δ lies in [−π/2, π/2],
+/// The sine, cosine and squared sine of the deflection at a prepared
+/// segment, from the segment's and the pitch's (no trigonometric call):
+/// δ = asin(sin(θ − α)), so sin δ = sin(θ − α) and cos δ = |cos(θ − α)|;
+/// sin²δ from the unnormalised wind (`Pitch::sin2_turn`). δ lies in [−π/2, π/2],
 /// where sin δ is increasing: comparing sin δ decides what comparing δ would
 /// (model.md §6.4.1).
 fn deflection_trig(strip: &PreparedStrip, pitch: &Pitch) -> Turn {
@@ -209,11 +210,8 @@ pub struct InteractionSurfaces {
     /// Scoop segments, innermost first.
     pub scoop: Vec<PreparedStrip>,
     pub underside_length: f64,
-    /// Underside band radius R1, m.
-    pub underside_radius: f64,
     pub side_faces: Vec<PreparedSideFace>,
-    pub phi_o: f64,
-    /// 2 R1 sin φo: the underside band's load per unit of ∫p ds.
+    /// 2 R1 sin φo (R1 the underside band radius): the underside band's load per unit of ∫p ds.
     pub band_width: f64,
 }
 
@@ -232,12 +230,10 @@ impl InteractionSurfaces {
         Ok(Self {
             scoop,
             underside_length,
-            underside_radius,
             side_faces: side_faces
                 .iter()
                 .map(|f| PreparedSideFace::new(f, underside_length, phi_o))
                 .collect(),
-            phi_o,
             band_width: 2.0 * underside_radius * phi_o.sin(),
         })
     }

@@ -32,7 +32,6 @@ pub enum UndersideError {
     Gas(#[from] GasError),
 }
 
-#[inline(always)]
 fn require(
     ok: bool,
     quantity: &'static str,
@@ -255,8 +254,7 @@ impl UndersidePressure {
                 if half <= 0.0 {
                     return base;
                 }
-                let shape = (1.0 - (s - mid).abs() / half).max(0.0);
-                base + (peak - base) * shape
+                base + (peak - base) * unit_triangle(s, mid, half)
             }
         }
     }
@@ -297,6 +295,12 @@ impl UndersidePressure {
     }
 }
 
+/// The unit triangle τ centred on `mid`: 1 there, falling linearly to 0 at
+/// distance `half` either side, 0 beyond.
+fn unit_triangle(s: f64, mid: f64, half: f64) -> f64 {
+    (1.0 - (s - mid).abs() / half).max(0.0)
+}
+
 /// (∫ τ ds, ∫ τ s ds) over [s0, s1] (s0 ≤ s1) of the unit triangle τ on
 /// [start, end], 1 at the midpoint and 0 at the ends: the whole triangle's
 /// area and first moment when it lies inside, else the trapezoid rule on
@@ -309,7 +313,7 @@ fn unit_triangle_moments(start: f64, end: f64, s0: f64, s1: f64) -> (f64, f64) {
         return (area, area * mid);
     }
     let half = mid - start;
-    let tau = |s: f64| (1.0 - (s - mid).abs() / half).max(0.0);
+    let tau = |s: f64| unit_triangle(s, mid, half);
     let (mut a, mut b) = (0.0, 0.0);
     for (lo, hi) in [(start, mid), (mid, end)] {
         let (x0, x1) = (lo.max(s0), hi.min(s1));

@@ -1,12 +1,12 @@
 //! Seeds for the weak oblique shock (model.md §2.4): sin²β tabulated against
-//! sin θ once per stream, read by cubic Hermite interpolation and finished by
+//! sin²θ once per stream, read by cubic Hermite interpolation and finished by
 //! one Newton step on the θ–β–M cubic. The closed form's acos and cos form a
 //! long chain of dependent operations at every stage; a table read and a
 //! Newton step form a short one. Each interval is checked against the closed
 //! form when the table is built and left unused where they disagree (near
 //! θ = 0 and θ_max, where two roots merge and Newton's step loses accuracy).
 
-/// Intervals of the table over 0 ≤ sin θ ≤ sin θ_max.
+/// Intervals of the table over 0 ≤ sin²θ ≤ sin²θ_max.
 pub(super) const INTERVALS: usize = 64;
 
 /// Cubic Hermite table of one function on an even grid, with a flag per

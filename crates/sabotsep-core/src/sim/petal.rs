@@ -78,12 +78,7 @@ pub fn wind_body(problem: &Problem, s: &impl Placement) -> Vector3<f64> {
 /// the front has turned away from the rod (model.md §1.5).
 pub fn pitch_outward(s: &BodyState) -> f64 {
     let z_body = s.to_inertial(&Vector3::z());
-    let radial = Vector3::new(s.position.x, s.position.y, 0.0);
-    let outward = if radial.norm() > 0.0 {
-        radial.normalize()
-    } else {
-        Vector3::y()
-    };
+    let outward = rod_normal_at(&s.position);
     z_body.dot(&outward).atan2(z_body.z)
 }
 

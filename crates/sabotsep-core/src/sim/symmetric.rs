@@ -275,9 +275,10 @@ pub fn free_scales(p: &Problem) -> Vec<f64> {
     s
 }
 
-/// A phase's ODE (build it `without_events` for the plain ODE) integrated from the rest state to `t_end` without its
-/// events, tolerances as the simulation scales them (`atol` per unit of
-/// `free_scales`): the core's side of the SciPy benchmark.
+/// A phase's ODE (build it `without_events` for the plain ODE) integrated
+/// from the rest state to `t_end` without its events, tolerances as the
+/// simulation scales them (`atol` per unit of `free_scales`): the core's
+/// side of the SciPy benchmark.
 pub fn solve_plain(
     mut sys: FreePhase,
     tab: &integrate::Tableau,
