@@ -173,7 +173,7 @@ def test_plot_writes_a_png(tmp_path):
 def test_plot_has_labelled_axes_legend_and_title():
     from sabotsep.plotting import trajectory_figure
 
-    figure = trajectory_figure(fake_result(), "hvp_009", "modified")
+    figure = trajectory_figure(fake_result(), "hvp_009 — preset modified")
     radial, angular = figure.axes[:2]
     assert "mm" in radial.get_ylabel() and "deg" in angular.get_ylabel()
     assert "(m)" in angular.get_xlabel()

@@ -296,6 +296,7 @@ def test_bad_data_is_a_usage_error_naming_it(tmp_path, capsys):
 def test_measured_points_reach_their_figure_and_set_the_station(tmp_path):
     """Points of a file given as CASE=FILE are drawn on that case's figure, and the
     farthest one inside the models' range becomes the last station."""
+    from sabotsep.plotting import save_figure
     from sabotsep.report.figures import comparison_panel
 
     data = tmp_path / "shots.csv"
@@ -315,7 +316,8 @@ def test_measured_points_reach_their_figure_and_set_the_station(tmp_path):
     hvp_009 = paper.comparison(paper.SHOTS[0], points)
     assert len(hvp_015.measured) == 2 and hvp_009.measured == []
     assert hvp_015.station_x_m == pytest.approx(4.572)
-    assert png_size(comparison_panel(hvp_015, "radial", tmp_path / "f.png"))[0] > 0
+    png = save_figure(comparison_panel(hvp_015, "radial"), tmp_path / "f.png")
+    assert png_size(png)[0] > 0
 
 
 def test_a_file_without_a_case_places_points_by_their_shot(tmp_path):

@@ -705,6 +705,24 @@ class Case(_Section):
     def to_core_json(self) -> str:
         return json.dumps(self.core_dict())
 
+    # ---- notebook display (sabotsep.display)
+
+    def __repr__(self) -> str:
+        from sabotsep.display import case_repr
+
+        return case_repr(self)
+
+    def _repr_html_(self) -> str:
+        from sabotsep.display import case_rows, html_table
+
+        return html_table(repr(self), case_rows(self))
+
+    def info(self) -> None:
+        """Print the case's main choices: freestream, petals, discard, models, solver."""
+        from sabotsep.display import case_rows, text_table
+
+        print(text_table(repr(self), case_rows(self)))
+
 
 # ---------------------------------------------------------------- loading cases
 

@@ -56,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", type=Path, help="output directory (default runs/<case>)")
     run.add_argument("--plot", action="store_true", help="also write trajectory.png")
     run.add_argument("--view", action="store_true", help="also write view.html")
+    add_plotly_option(run)
     add_view_parser(commands)
     add_study_parsers(commands, case_arguments)
     add_deck_and_new_commands(commands)
@@ -127,6 +128,18 @@ def add_view_parser(commands: Any) -> None:
         default=[],
         metavar="DISTANCE",
         help="a witness plate at this downrange distance, e.g. --plate 3m (repeatable)",
+    )
+    add_plotly_option(view)
+
+
+def add_plotly_option(sub: argparse.ArgumentParser) -> None:
+    sub.add_argument(
+        "--plotly",
+        choices=("inline", "directory"),
+        default="inline",
+        help="inline (default): plotly.js inside view.html, which opens offline on its own; "
+        "directory: plotly.min.js written once beside it, a much smaller page "
+        "(e.g. --plotly directory)",
     )
 
 
@@ -321,7 +334,7 @@ def command_run(args: argparse.Namespace) -> int:
     print(run_summary(result, case))
     print(f"outputs written to {out_dir}")
     if getattr(args, "view", False):
-        status = write_view_outputs(out_dir, [])
+        status = write_view_outputs(out_dir, [], args.plotly)
         if status != EXIT_OK:
             return status
     if result.error is not None:
@@ -531,11 +544,11 @@ def plate_distance(text: str) -> float:
         raise UsageError(f"bad --plate {text!r}: {err}") from None
 
 
-def write_view_outputs(result_dir: Path, plates: list[float]) -> int:
+def write_view_outputs(result_dir: Path, plates: list[float], plotly: str = "inline") -> int:
     from sabotsep.view import ViewError, write_view
 
     try:
-        paths = write_view(result_dir, plates)
+        paths = write_view(result_dir, plates, plotly=plotly)
     except ViewError as err:
         raise UsageError(str(err)) from None
     except OSError as err:
@@ -548,7 +561,7 @@ def write_view_outputs(result_dir: Path, plates: list[float]) -> int:
 
 def command_view(args: argparse.Namespace) -> int:
     plates = [plate_distance(p) for p in args.plates]
-    return write_view_outputs(args.result_dir, plates)
+    return write_view_outputs(args.result_dir, plates, args.plotly)
 
 
 def _one_line_warning(message: Any, category: Any, *_: Any, **__: Any) -> None:

@@ -138,7 +138,8 @@ def comparison_figure(cmp: Comparison) -> Any:
     f = cmp.data.frame
     markers = {"xray": "o", "witness_plate": "s"}
     for source, group in f.groupby("source", sort=True):
-        label = f"measured ({source})" if source else "measured"
+        what = "synthetic data" if cmp.data.synthetic else "measured"
+        label = f"{what} ({source})" if source else what
         marker = markers.get(str(source), "D")
         ok = group["dr_m"].notna()
         if ok.any():
@@ -170,8 +171,8 @@ def comparison_figure(cmp: Comparison) -> Any:
         axes.legend(loc="upper left", fontsize="small")
     radial.set_ylim(bottom=0.0, top=_top(cmp, "dr_m", 1e3, xmax))
     angular.set_ylim(bottom=0.0, top=_top(cmp, "alpha_deg", 1.0, xmax))
-    figure.suptitle(f"{cmp.case_name}: models against measurements")
-    figure.tight_layout()
+    against = "synthetic data" if cmp.data.synthetic else "measurements"
+    figure.suptitle(f"{cmp.case_name}: models against {against}")
     return figure
 
 
@@ -185,13 +186,11 @@ def _top(cmp: Comparison, column: str, scale: float, xmax: float) -> float:
 
 def write_comparison(cmp: Comparison, out_dir: Path) -> list[Path]:
     """compare.png, compare.json and compare.csv in ``out_dir``."""
-    import matplotlib.pyplot as plt
+    from sabotsep.plotting import save_figure
 
     out_dir.mkdir(parents=True, exist_ok=True)
     png, js, csv = out_dir / "compare.png", out_dir / "compare.json", out_dir / "compare.csv"
-    figure = comparison_figure(cmp)
-    figure.savefig(png, dpi=120)
-    plt.close(figure)
+    save_figure(comparison_figure(cmp), png)
     payload = {"case": cmp.case_name, "data": cmp.data.path, "models": _finite(cmp.metrics)}
     js.write_text(json.dumps(payload, indent=2) + "\n", encoding="utf-8")
     cmp.table().to_csv(csv, index=False)

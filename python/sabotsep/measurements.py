@@ -6,7 +6,8 @@ Columns (header ``name [unit]``; any pint-parsable unit; order free):
 ``alpha`` and ``alpha_unc`` (angular displacement and its 1σ uncertainty),
 ``source`` (e.g. ``xray``, ``witness_plate``). At least one of ``dr`` and
 ``alpha`` is needed; an empty cell is a missing value. Lines starting with
-``#`` are comments.
+``#`` are comments; a comment before the header containing the word
+``SYNTHETIC`` marks the file's data as synthetic (figures then say so).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ QUANTITIES = {
 }
 LABELS = ("shot", "station", "source")
 HEADER = re.compile(r"^\s*([A-Za-z_]+)\s*(?:\[(.*)\])?\s*$")
+SYNTHETIC = re.compile(r"#.*\bSYNTHETIC\b")
 
 
 class MeasurementError(ValueError):
@@ -46,6 +48,7 @@ class Measurements:
 
     frame: pd.DataFrame
     path: str = ""
+    synthetic: bool = False  # a comment before the header says SYNTHETIC
 
     @property
     def has_radial(self) -> bool:
@@ -88,6 +91,7 @@ def load_measurements(path: str | Path) -> Measurements:
     if not lines:
         raise MeasurementError(f"{path}: no header line")
     header_no, header = lines[0]
+    synthetic = any(SYNTHETIC.match(line.strip()) for line in text.splitlines()[: header_no - 1])
     cells = next(csv.reader([header]))
     columns: list[tuple[str, float | None]] = []
     for cell in cells:
@@ -179,7 +183,7 @@ def load_measurements(path: str | Path) -> Measurements:
             "alpha_unc_deg": np.asarray(rows["alpha_unc"], float),
         }
     )
-    return Measurements(frame=frame, path=str(path))
+    return Measurements(frame=frame, path=str(path), synthetic=synthetic)
 
 
 def write_measurements(frame: pd.DataFrame, path: Path, comments: list[str] | None = None) -> None:

@@ -6,12 +6,18 @@ unit in their name (model.md §1.1: `r_m`, `alpha_deg`, `t_s`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from sabotsep.case import Case
 
 REQUIRED_COLUMNS = ("body", "t_s", "x_m", "r_m", "dr_m", "alpha_deg", "regime")
 STEP_LOG_COLUMNS = ("t_s", "dt_s", "error", "accepted")
@@ -30,6 +36,7 @@ class SimulationResult:
     step_log: dict[str, np.ndarray] = field(default_factory=dict)
     summary: dict[str, Any] = field(default_factory=dict)
     error: str | None = None
+    case: Case | None = field(default=None, repr=False)  # the resolved case it ran
 
     def __post_init__(self) -> None:
         self.columns = _as_arrays(self.columns, "columns")
@@ -99,6 +106,48 @@ class SimulationResult:
                     row[column] = values[before]
             rows.append(row)
         return pd.DataFrame(rows, columns=list(self.columns))
+
+    # ---- notebook and figures (sabotsep.display, sabotsep.plotting)
+
+    def __repr__(self) -> str:
+        from sabotsep.display import result_repr
+
+        return result_repr(self)
+
+    def _repr_html_(self) -> str:
+        from sabotsep.display import html_table, result_rows
+
+        return html_table(repr(self), result_rows(self))
+
+    def info(self) -> None:
+        """Print what the run did: status, steps, free flight, final states, rod."""
+        from sabotsep.display import result_rows, text_table
+
+        print(text_table(repr(self), result_rows(self)))
+
+    def plot(self, ax: Sequence[Axes] | None = None) -> Figure:
+        """Radial and angular displacement against downrange distance (and
+        the rod at its own scale when it moved): `sabotsep.plotting`."""
+        from sabotsep.plotting import trajectory_figure
+
+        return trajectory_figure(self, ax=ax)
+
+    def plot_plate(self, distance: float | str, ax: Axes | None = None) -> Figure:
+        """The witness plate at a downrange distance (metres, or a length
+        with its unit: "3 m", "118 in"), seen from downrange."""
+        from sabotsep.plotting import PlotError
+        from sabotsep.units import UnitError, parse_quantity, to_si
+        from sabotsep.view.plates import plate_crossings, plate_picture
+        from sabotsep.view.scene import scene_from_frame
+
+        if self.case is None:
+            raise PlotError("plot_plate needs the result's case (simulate() sets it)")
+        try:
+            metres = to_si(parse_quantity(distance, "length"), "length")
+        except UnitError as err:
+            raise PlotError(f"plate distance {distance!r}: {err}") from None
+        scene = scene_from_frame(self.case, self.to_pandas())
+        return plate_picture(plate_crossings(scene, metres), metres, ax)
 
 
 def _as_arrays(columns: Mapping[str, Any], what: str) -> dict[str, np.ndarray]:

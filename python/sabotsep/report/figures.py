@@ -1,25 +1,28 @@
 """The report's figures, drawn from the study's curves. Computes nothing.
 
 Each figure carries one message; displacement is in mm with inches on the right,
-downrange distance in m with feet on top, angles in degrees.
+downrange distance in m with feet on top, angles in degrees. Figures are built
+without pyplot (sabotsep.plotting): each function takes ``ax=`` and returns
+the figure; the `*_png` writers save them.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")  # files only; no display needed
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-
-from sabotsep.plotting import M_PER_FOOT, MM_PER_INCH  # noqa: E402
-from sabotsep.report.paper import Comparison, Figure9, Study  # noqa: E402
-from sabotsep.report.sources import Curve  # noqa: E402
+from sabotsep.plotting import (
+    add_feet_axis,
+    add_inch_axis,
+    axis_label,
+    new_figure,
+    save_figure,
+)
+from sabotsep.report.paper import Comparison, Figure9, Study
+from sabotsep.report.sources import Curve, MeasuredPoint
 
 DPI = 110
 SIZE = (7.0, 4.6)
@@ -40,39 +43,33 @@ MODEL_STYLES = {
 }
 
 
-def _axes(quantity: str) -> tuple[Figure, Axes]:
-    """A figure with downrange distance (m, ft on top) and the quantity's axis."""
-    figure, axes = plt.subplots(figsize=SIZE)
-    axes.set_xlabel("downrange distance (m)")
-    axes.secondary_xaxis(
-        "top", functions=(lambda m: m / M_PER_FOOT, lambda ft: ft * M_PER_FOOT)
-    ).set_xlabel("downrange distance (ft)")
+def _axes(quantity: str, ax: Axes | None) -> Axes:
+    """Downrange distance (m, ft on top) and the quantity's axis."""
+    axes = ax if ax is not None else new_figure(SIZE).subplots()
+    axes.set_xlabel(axis_label("x_m"))
+    add_feet_axis(axes)
     if quantity == "radial":
-        axes.set_ylabel("radial displacement (mm)")
-        axes.secondary_yaxis(
-            "right", functions=(lambda mm: mm / MM_PER_INCH, lambda inch: inch * MM_PER_INCH)
-        ).set_ylabel("radial displacement (in)")
+        axes.set_ylabel(axis_label("dr_m", "mm"))
+        add_inch_axis(axes)
     else:
-        axes.set_ylabel("angular displacement (deg)")
+        axes.set_ylabel(axis_label("alpha_deg"))
     axes.grid(True, alpha=0.3)
-    return figure, axes
+    return axes
 
 
 def _values(curve: Curve, quantity: str) -> np.ndarray:
     return curve.dr_m * 1e3 if quantity == "radial" else curve.alpha_deg
 
 
-def _save(figure: Figure, axes: Axes, title: str, path: Path) -> Path:
+def _titled(axes: Axes, title: str) -> Figure:
     axes.set_title(title, fontsize="medium")
     axes.legend(loc="upper left", fontsize="small")
-    figure.tight_layout()
-    figure.savefig(path, dpi=DPI)
-    plt.close(figure)
-    return path
+    return axes.figure
 
 
-def figure9_panel(fig9: Figure9, quantity: str, path: Path) -> Path:
-    figure, axes = _axes(quantity)
+def figure9_panel(fig9: Figure9, quantity: str, ax: Axes | None = None) -> Figure:
+    """Figure 9a/9b: one displacement of HVP_009 by integration scheme."""
+    axes = _axes(quantity, ax)
     for scheme, run in fig9.runs:
         curve = run.curve
         label = f"{scheme.label} ({scheme.method}, {run.steps} steps)"
@@ -87,17 +84,17 @@ def figure9_panel(fig9: Figure9, quantity: str, path: Path) -> Path:
         f"Figure 9{panel}: HVP_009, 380 torr — {what} displacement by scheme\n"
         f"(largest difference between any two schemes: {spread})"
     )
-    return _save(figure, axes, title, path)
+    return _titled(axes, title)
 
 
-def figure9_steps(fig9: Figure9, path: Path) -> Path:
+def figure9_steps(fig9: Figure9, ax: Axes | None = None) -> Figure:
     """Steps taken by each scheme here and in the paper."""
     labels = [f"{s.label}\n({s.method})" for s, _ in fig9.runs]
     accepted = [r.steps for _, r in fig9.runs]
     rejected = [r.rejected for _, r in fig9.runs]
     paper = [s.paper_steps for s, _ in fig9.runs]
     y = np.arange(len(labels))
-    figure, axes = plt.subplots(figsize=(7.0, 4.6))
+    axes = ax if ax is not None else new_figure((7.0, 4.6)).subplots()
     axes.barh(
         y - 0.2, accepted, height=0.4, color="tab:blue", label="this implementation: accepted"
     )
@@ -137,14 +134,20 @@ def figure9_steps(fig9: Figure9, path: Path) -> Path:
         0, 1.12 * max(max(paper), max(a + r for a, r in zip(accepted, rejected, strict=True)))
     )
     axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize="small")
-    figure.tight_layout()
-    figure.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(figure)
-    return path
+    return axes.figure
 
 
-def comparison_panel(c: Comparison, quantity: str, path: Path) -> Path:
-    figure, axes = _axes(quantity)
+def data_label(points: list[MeasuredPoint]) -> str:
+    """'measured (file.csv)', or 'synthetic data (file.csv)' when the file
+    says it is synthetic."""
+    files = ", ".join(dict.fromkeys(p.file for p in points if p.file))
+    what = "synthetic data" if all(p.synthetic for p in points) else "measured"
+    return f"{what} ({files})" if files else what
+
+
+def comparison_panel(c: Comparison, quantity: str, ax: Axes | None = None) -> Figure:
+    """Figures 10–13 a/b: one displacement of a shot by model, with its data."""
+    axes = _axes(quantity, ax)
     for curve in c.curves:
         axes.plot(
             curve.x_m, _values(curve, quantity), label=curve.label, **MODEL_STYLES[curve.label]
@@ -158,25 +161,25 @@ def comparison_panel(c: Comparison, quantity: str, path: Path) -> Path:
         else:
             y = [p.alpha_deg for p in points]
             err = [p.alpha_sigma_deg for p in points]
-        files = ", ".join(dict.fromkeys(p.file for p in points if p.file))
-        label = f"measured ({files})" if files else "measured"
-        axes.errorbar(x, y, yerr=err, fmt="ko", markersize=5, capsize=3, label=label, zorder=5)
+        axes.errorbar(
+            x, y, yerr=err, fmt="ko", markersize=5, capsize=3, label=data_label(points), zorder=5
+        )
     panel = "a" if quantity == "radial" else "b"
     what = "radial" if quantity == "radial" else "angular"
     title = f"Figure {c.shot.figure}{panel}: {c.shot.name} — {what} displacement by model"
-    return _save(figure, axes, title, path)
+    return _titled(axes, title)
 
 
 def draw_all(study: Study, out_dir: Path) -> dict[str, Path]:
     """Every figure of the report, as PNG files in out_dir, by key."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = {
-        "figure9a": figure9_panel(study.figure9, "radial", out_dir / "figure9a_radial.png"),
-        "figure9b": figure9_panel(study.figure9, "angular", out_dir / "figure9b_angular.png"),
-        "figure9c": figure9_steps(study.figure9, out_dir / "figure9c_steps.png"),
+    figures = {
+        "figure9a": (figure9_panel(study.figure9, "radial"), "figure9a_radial.png"),
+        "figure9b": (figure9_panel(study.figure9, "angular"), "figure9b_angular.png"),
+        "figure9c": (figure9_steps(study.figure9), "figure9c_steps.png"),
     }
     for c in study.comparisons:
         n = c.shot.figure
-        paths[f"figure{n}a"] = comparison_panel(c, "radial", out_dir / f"figure{n}a_radial.png")
-        paths[f"figure{n}b"] = comparison_panel(c, "angular", out_dir / f"figure{n}b_angular.png")
-    return paths
+        figures[f"figure{n}a"] = (comparison_panel(c, "radial"), f"figure{n}a_radial.png")
+        figures[f"figure{n}b"] = (comparison_panel(c, "angular"), f"figure{n}b_angular.png")
+    return {key: save_figure(fig, out_dir / name, DPI) for key, (fig, name) in figures.items()}

@@ -53,6 +53,7 @@ class MeasuredPoint:
     shot: str
     case: str
     file: str = ""  # the measurement file's name, shown in the legend
+    synthetic: bool = False  # the file says its data are synthetic, not measured
 
     def belongs_to(self, case_name: str) -> bool:
         """A point is a case's when its case (or, without one, its shot) names it."""
@@ -117,7 +118,8 @@ def load_measurements(data: DataFile) -> list[MeasuredPoint]:
     """Every measured point of a file, read by `sabotsep.measurements` (its
     `Measurements.frame`: shot, station, source, x_m, dr_m, dr_unc_m, alpha_deg,
     alpha_unc_deg, NaN where not measured)."""
-    frame = measurements.load_measurements(data.path).frame
+    loaded = measurements.load_measurements(data.path)
+    frame = loaded.frame
     return [
         MeasuredPoint(
             x_m=float(row["x_m"]),
@@ -129,6 +131,7 @@ def load_measurements(data: DataFile) -> list[MeasuredPoint]:
             shot=str(row["shot"]),
             case=data.case or "",
             file=data.path.name,
+            synthetic=loaded.synthetic,
         )
         for row in frame.to_dict("records")
     ]

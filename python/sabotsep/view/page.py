@@ -10,10 +10,16 @@ from pathlib import Path
 import numpy as np
 
 from sabotsep.view.plates import (
+    CONTACT_COLOUR,
+    CONTACT_LABEL,
     REGIME_COLOURS,
+    REGIME_LABELS,
+    ROD_COLOUR,
     Crossing,
     distance_label,
+    on_rod_at,
     plate_crossings,
+    regime_colour,
     write_plate_png,
 )
 from sabotsep.view.scene import (
@@ -21,6 +27,7 @@ from sabotsep.view.scene import (
     DEFAULT_PHI_STEPS,
     Scene,
     Track,
+    ViewError,
     frame_rows,
     load_scene,
     petal_mesh,
@@ -28,22 +35,25 @@ from sabotsep.view.scene import (
 )
 
 VIEW_HTML = "view.html"
+PLOTLY_JS = "plotly.min.js"
+PLOTLY_MODES = ("inline", "directory")
 SCENE_DIV = "scene"
 MAX_LINE_POINTS = 2000  # points per drawn line of the 2-D plots
-ROD_COLOUR = "#555555"
-REGIME_LABELS = {
-    "contact": "on the rod",
-    "interaction": "interaction",
-    "free_flight": "free flight",
-}
 
 
-def state_of(track: Track, row: int) -> str:
-    """'contact', 'interaction' or 'free_flight' for the colour of a petal."""
-    f = track.frame
-    if "on_rod" in f and f["on_rod"].iloc[row] > 0.5:
-        return "contact"
-    return str(f["regime"].iloc[row])
+def regime_at(track: Track, row: int) -> str:
+    """The petal's aerodynamic regime at a stored row: 'interaction' or 'free_flight'."""
+    return str(track.frame["regime"].iloc[row])
+
+
+def body_colours(tracks: list[Track]) -> dict[str, str]:
+    """One line colour per body in the 2-D plots; the rod grey."""
+    from plotly.colors import qualitative
+
+    palette = qualitative.Plotly
+    petals = [t.name for t in tracks if t.k is not None]
+    colours = {name: palette[i % len(palette)] for i, name in enumerate(petals)}
+    return colours | {"rod": ROD_COLOUR}
 
 
 def _every(n: int, at_most: int) -> np.ndarray:
@@ -51,7 +61,9 @@ def _every(n: int, at_most: int) -> np.ndarray:
 
 
 def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=DEFAULT_PHI_STEPS):
-    """The plotly figure: 3-D scene (left), dr and α against x (right), frames."""
+    """The plotly figure: 3-D scene (left), dr and α against x (right), frames.
+    Petal meshes are coloured by regime; a dark marker at a petal's aft end
+    shows it on the rod (docs/view.md)."""
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
@@ -75,38 +87,63 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
 
     def petal_trace(track: Track, row: int):
         v = scene.petal_vertices(track, row, vb)
-        return _mesh(go, v, tris, track.name, REGIME_COLOURS[state_of(track, row)])
+        return _mesh(go, v, tris, track.name, regime_colour(regime_at(track, row)))
+
+    def contact_trace(row: int):
+        return go.Scatter3d(name=CONTACT_LABEL, **_contact_points(scene, row))
 
     for track in petals:
         fig.add_trace(petal_trace(track, rows[0]), row=1, col=1)
-    for track in petals:
+    fig.add_trace(
+        go.Scatter3d(
+            name=CONTACT_LABEL,
+            mode="markers",
+            marker={"size": 5, "color": CONTACT_COLOUR, "symbol": "diamond"},
+            showlegend=False,
+            hoverinfo="name",
+            **_contact_points(scene, rows[0]),
+        ),
+        row=1,
+        col=1,
+    )
+    colours = body_colours(scene.tracks)
+    for track in petals + ([rod] if rod is not None else []):
         f = track.frame
         keep = _every(len(f), MAX_LINE_POINTS)
         x = f["x_m"].to_numpy()[keep]
-        common = {"mode": "lines", "legendgroup": track.name, "showlegend": False}
-        fig.add_trace(
-            go.Scatter(x=x, y=1e3 * f["dr_m"].to_numpy()[keep], name=track.name, **common),
-            row=1,
-            col=2,
-        )
-        fig.add_trace(
-            go.Scatter(x=x, y=f["alpha_deg"].to_numpy()[keep], name=track.name, **common),
-            row=2,
-            col=2,
-        )
+        for row, y, first in (
+            (1, 1e3 * f["dr_m"].to_numpy()[keep], True),
+            (2, f["alpha_deg"].to_numpy()[keep], False),
+        ):
+            fig.add_trace(
+                go.Scatter(
+                    x=x,
+                    y=y,
+                    name=track.name,
+                    mode="lines",
+                    line={"color": colours[track.name], "width": 1.5},
+                    legendgroup=track.name,
+                    showlegend=first,
+                ),
+                row=row,
+                col=2,
+            )
+    _add_colour_key(fig, go)
     marker = {"mode": "markers", "marker": {"size": 9, "color": "black"}, "showlegend": False}
     fig.add_trace(go.Scatter(name="now", **marker, **_marks(petals, rows[0], "dr")), row=1, col=2)
     fig.add_trace(
         go.Scatter(name="now", **marker, **_marks(petals, rows[0], "alpha")), row=2, col=2
     )
     n_traces = len(fig.data)
-    moving = [1 + i for i in range(len(petals))] + [n_traces - 2, n_traces - 1]
+    contact = 1 + len(petals)
+    moving = [1 + i for i in range(len(petals))] + [contact, n_traces - 2, n_traces - 1]
 
     # All petals share the time grid of the lead petal (one run, one output grid).
     frames = []
     for row in rows:
         data = [petal_trace(t, min(row, len(t.frame) - 1)) for t in petals]
         data += [
+            contact_trace(row),
             go.Scatter(**_marks(petals, row, "dr")),
             go.Scatter(**_marks(petals, row, "alpha")),
         ]
@@ -123,12 +160,54 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
         scene=_scene_layout(scene, petals, rows, vb, rv),
         updatemenus=[_play_pause()],
         sliders=[_slider(lead, rows)],
+        legend={"groupclick": "togglegroup"},
     )
-    fig.update_xaxes(title_text="downrange x (m)", row=1, col=2)
-    fig.update_xaxes(title_text="downrange x (m)", row=2, col=2)
-    fig.update_yaxes(title_text="dr (mm)", row=1, col=2)
-    fig.update_yaxes(title_text="α (deg)", row=2, col=2)
+    fig.update_xaxes(title_text="downrange distance x (m)", row=1, col=2)
+    fig.update_xaxes(title_text="downrange distance x (m)", row=2, col=2)
+    fig.update_yaxes(title_text="radial displacement dr (mm)", row=1, col=2)
+    fig.update_yaxes(title_text="angular displacement α (deg)", row=2, col=2)
     return fig
+
+
+def _contact_points(scene: Scene, row: int) -> dict:
+    """The aft contact point (pivot on the rod) of each petal on the rod at
+    `row`, in N; None for a petal off the rod, so plotly leaves it out."""
+    xs: list[float | None] = []
+    ys: list[float | None] = []
+    zs: list[float | None] = []
+    for track in scene.petals:
+        r = min(row, len(track.frame) - 1)
+        if on_rod_at(track, r):
+            p = scene.petal_vertices(track, r, scene.shape.aft_contact[None, :])[0]
+            xs.append(float(p[0]))
+            ys.append(float(p[1]))
+            zs.append(float(p[2]))
+        else:
+            xs.append(None)
+            ys.append(None)
+            zs.append(None)
+    return {"x": xs, "y": ys, "z": zs}
+
+
+def _add_colour_key(fig, go) -> None:
+    """Legend entries for the two channels of the scene and the plates."""
+    key = [(REGIME_LABELS[r], "square", c) for r, c in REGIME_COLOURS.items()]
+    key.append((f"◆ {CONTACT_LABEL}", "diamond", CONTACT_COLOUR))
+    for label, symbol, colour in key:
+        fig.add_trace(
+            go.Scatter(
+                x=[None],
+                y=[None],
+                name=label,
+                mode="markers",
+                marker={"symbol": symbol, "size": 10, "color": colour},
+                legendgroup="key",
+                legendgrouptitle={"text": "petal in the scene"},
+                hoverinfo="skip",
+            ),
+            row=1,
+            col=2,
+        )
 
 
 def _mesh(go, v: np.ndarray, tris: np.ndarray, name: str, colour: str):
@@ -159,13 +238,16 @@ def _marks(petals: list[Track], row: int, which: str) -> dict:
 
 def _title(scene: Scene, lead: Track, row: int) -> str:
     f = lead.frame
-    states = sorted(
-        {REGIME_LABELS.get(state_of(t, min(row, len(t.frame) - 1)), "?") for t in scene.petals}
+    at = [min(row, len(t.frame) - 1) for t in scene.petals]
+    regimes = sorted(
+        {REGIME_LABELS.get(regime_at(t, r), "?") for t, r in zip(scene.petals, at, strict=True)}
     )
+    touching = sum(on_rod_at(t, r) for t, r in zip(scene.petals, at, strict=True))
     return (
         f"{html.escape(scene.case.meta.name)}: t = {1e3 * f['t_s'].iloc[row]:.3f} ms, "
-        f"x = {f['x_m'].iloc[row]:.3f} m — {', '.join(states)} "
-        "(grey: on the rod, orange: interaction, blue: free flight)"
+        f"x = {f['x_m'].iloc[row]:.3f} m — {', '.join(regimes)}; "
+        f"{touching} of {len(scene.petals)} petals {CONTACT_LABEL} "
+        "(orange: interaction, blue: free flight, ◆: on the rod)"
     )
 
 
@@ -245,7 +327,8 @@ def _slider(lead: Track, rows: np.ndarray) -> dict:
 
 
 def plate_figure(crossings: list[Crossing], distance_m: float):
-    """The plate as plotly draws it: footprints (filled triangles), cg marks, the rod."""
+    """The plate as plotly draws it: footprints filled by regime, a ◆ at the
+    pivot of a petal on the rod, cg marks, the rod."""
     import plotly.graph_objects as go
 
     fig = go.Figure()
@@ -254,7 +337,9 @@ def plate_figure(crossings: list[Crossing], distance_m: float):
         closed = np.concatenate(
             [tri, tri[:, :1], np.full((len(tri), 1, 2), np.nan)], axis=1
         ).reshape(-1, 2)
-        colour = ROD_COLOUR if c.body == "rod" else REGIME_COLOURS.get(c.regime, "gray")
+        colour = ROD_COLOUR if c.body == "rod" else regime_colour(c.regime)
+        state = "" if c.body == "rod" else f" ({REGIME_LABELS.get(c.regime, c.regime)}"
+        state += f", {CONTACT_LABEL})" if c.on_rod else (")" if state else "")
         fig.add_trace(
             go.Scatter(
                 x=closed[:, 0],
@@ -263,10 +348,22 @@ def plate_figure(crossings: list[Crossing], distance_m: float):
                 mode="lines",
                 line={"width": 0.5, "color": colour},
                 fillcolor=colour,
-                name=c.body,
+                name=c.body + state,
                 hoverinfo="skip",
             )
         )
+        if c.on_rod:
+            fig.add_trace(
+                go.Scatter(
+                    x=[1e3 * c.pivot[0]],
+                    y=[1e3 * c.pivot[1]],
+                    mode="markers",
+                    marker={"symbol": "diamond", "color": CONTACT_COLOUR, "size": 9},
+                    name=f"{c.body} {CONTACT_LABEL}",
+                    showlegend=False,
+                    hoverinfo="name",
+                )
+            )
         text = (
             "rod"
             if c.body == "rod"
@@ -299,8 +396,12 @@ def write_view(
     plates_m: list[float] = (),
     max_frames: int = DEFAULT_MAX_FRAMES,
     phi_steps: int = DEFAULT_PHI_STEPS,
+    plotly: str = "inline",
 ) -> dict[str, Path]:
-    """Write view.html and plate_<distance>.png for each plate into result_dir."""
+    """Write view.html and plate_<distance>.png for each plate into result_dir.
+    `plotly`: "inline" puts plotly.js in the page (opens offline, ~5 MB);
+    "directory" writes plotly.min.js beside it once and links it."""
+    check_plotly_mode(plotly)
     out = Path(result_dir)
     scene = load_scene(out)
     figures = [(SCENE_DIV, scene_figure(scene, max_frames, phi_steps))]
@@ -312,15 +413,23 @@ def write_view(
             crossings, float(d), out / f"plate_{label}.png"
         )
         figures.append((f"plate-{label}", plate_figure(crossings, float(d))))
-    paths[VIEW_HTML] = write_page(figures, scene.case.meta.name, out / VIEW_HTML)
+    paths.update(write_page(figures, scene.case.meta.name, out / VIEW_HTML, plotly))
     return paths
 
 
-def write_page(figures, title: str, path: Path) -> Path:
-    """One HTML file, plotly.js inlined once, no network needed to open it."""
+def check_plotly_mode(plotly: str) -> None:
+    if plotly not in PLOTLY_MODES:
+        raise ViewError(f"plotly = {plotly!r}: expected one of {', '.join(PLOTLY_MODES)}")
+
+
+def write_page(figures, title: str, path: Path, plotly: str = "inline") -> dict[str, Path]:
+    """One HTML file; plotly.js inlined once (no network needed to open it),
+    or, with plotly="directory", in plotly.min.js beside it (written when
+    missing or different, so many pages in one folder share one copy)."""
     import plotly.io as pio
     from plotly.offline import get_plotlyjs
 
+    check_plotly_mode(plotly)
     config = {"displaylogo": False, "responsive": True}
     divs = [
         pio.to_html(
@@ -328,13 +437,23 @@ def write_page(figures, title: str, path: Path) -> Path:
         )
         for div, fig in figures
     ]
+    written = {path.name: path}
+    if plotly == "inline":
+        script = f'<script type="text/javascript">{get_plotlyjs()}</script>'
+    else:
+        library = path.with_name(PLOTLY_JS)
+        code = get_plotlyjs()
+        if not library.is_file() or library.read_text(encoding="utf-8") != code:
+            library.write_text(code, encoding="utf-8")
+        written[PLOTLY_JS] = library
+        script = f'<script type="text/javascript" src="{PLOTLY_JS}"></script>'
     body = "\n".join(f'<section class="figure">{d}</section>' for d in divs)
     page = (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         f"<title>sabotsep view: {html.escape(title)}</title>"
-        f'<script type="text/javascript">{get_plotlyjs()}</script>'
+        f"{script}"
         "<style>body{font-family:sans-serif;margin:1em}</style></head><body>"
         f"<h1>sabotsep: {html.escape(title)}</h1>\n{body}\n</body></html>\n"
     )
     path.write_text(page, encoding="utf-8")
-    return path
+    return written

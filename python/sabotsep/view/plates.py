@@ -12,15 +12,33 @@ the viewer, Y to the right, Z up), in mm.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
+from sabotsep.plotting import display_unit, new_figure, save_figure
 from sabotsep.view.scene import Scene, Track, ViewError, petal_mesh
 
 PLATE_PHI_STEPS = 24
 SIGMA_LEVELS = (1.0, 2.0)
+
+# Two channels, drawn the same in the 3-D scene and on the plates: the fill
+# colour is the aerodynamic regime (model.md §7.4); contact with the rod is
+# a dark ◆ at the petal's aft end, where it pivots, in the scene and on a plate.
+REGIME_COLOURS = {"interaction": "#e6550d", "free_flight": "#3182bd"}
+REGIME_LABELS = {"interaction": "interaction", "free_flight": "free flight"}
+UNKNOWN_REGIME_COLOUR = "#8c8c8c"
+CONTACT_COLOUR = "#111111"
+CONTACT_LABEL = "on the rod"
+ROD_COLOUR = "#555555"
+
+
+def regime_colour(regime: str) -> str:
+    return REGIME_COLOURS.get(regime, UNKNOWN_REGIME_COLOUR)
 
 
 @dataclass
@@ -35,10 +53,13 @@ class Crossing:
     dr_m: float
     alpha_deg: float
     regime: str
+    on_rod: bool
     # (M, 3, 2) projected triangles (Y, Z) in m: their union is the footprint.
     footprint: np.ndarray
     # (2,) the body z axis projected on the plate (Y, Z); zero for the rod.
     axis: np.ndarray
+    # (2,) the aft end where a petal pivots on the rod (Y, Z, m); the cg for the rod.
+    pivot: np.ndarray
 
 
 def _unit_quaternion(m: np.ndarray) -> np.ndarray:
@@ -116,12 +137,14 @@ def body_crossing(scene: Scene, track: Track, distance_m: float, mesh=None) -> C
     if track.k is None:
         footprint = _disc(cg[1:], scene.shape.rod_radius)
         axis = np.zeros(2)
+        pivot = cg[1:]
     else:
         n = scene.shape.count
         rot = interpolate_rotation(track.rotation(i, n), track.rotation(j, n), f)
         points = cg + (vertices_b - scene.shape.cg) @ rot.T
         footprint = points[triangles][:, :, 1:]
         axis = rot[1:, 2]
+        pivot = (cg + (scene.shape.aft_contact - scene.shape.cg) @ rot.T)[1:]
     return Crossing(
         body=track.name,
         t_s=lerp("t_s"),
@@ -131,9 +154,17 @@ def body_crossing(scene: Scene, track: Track, distance_m: float, mesh=None) -> C
         dr_m=lerp("dr_m"),
         alpha_deg=lerp("alpha_deg"),
         regime=str(a["regime"] if f < 0.5 else b["regime"]),
+        on_rod=track.k is not None and on_rod_at(track, i if f < 0.5 else j),
         footprint=footprint,
         axis=axis,
+        pivot=pivot,
     )
+
+
+def on_rod_at(track: Track, row: int) -> bool:
+    """Whether a petal touches the rod at a stored row (the core's `on_rod`)."""
+    f = track.frame
+    return "on_rod" in f and bool(f["on_rod"].iloc[row] > 0.5)
 
 
 def _disc(centre: np.ndarray, radius: float, sides: int = 48) -> np.ndarray:
@@ -147,44 +178,37 @@ def distance_label(distance_m: float) -> str:
     return f"{distance_m:g}m".replace("-", "minus")
 
 
-def _save_plate(fig, ax, title: str, path: str | Path) -> Path:
-    """A plate's axes in mm seen from downrange, titled, written and closed."""
-    import matplotlib.pyplot as plt
-
-    ax.set_aspect("equal")
-    ax.set_xlabel("Y (mm)")
-    ax.set_ylabel("Z (mm)")
-    ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+def _plate_axes(ax: Axes | None, title: str) -> Axes:
+    axes = ax if ax is not None else new_figure((6.4, 6.4)).subplots()
+    axes.set_aspect("equal")
+    axes.set_title(title)
+    axes.grid(True, alpha=0.3)
+    return axes
 
 
-def write_plate_png(crossings: list[Crossing], distance_m: float, path: str | Path) -> Path:
-    """The plate picture with matplotlib: footprints, cg marks, the rod, in mm."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plate_picture(crossings: list[Crossing], distance_m: float, ax: Axes | None = None) -> Figure:
+    """The plate with matplotlib: footprints filled by regime, a ◆ at the
+    pivot of a petal on the rod; cg marks; the rod; seen from downrange, in mm."""
     from matplotlib.collections import PolyCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
-    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    axes = _plate_axes(ax, f"witness plate at {distance_m:g} m (seen from downrange)")
     for c in crossings:
         is_rod = c.body == "rod"
-        colour = "0.25" if is_rod else REGIME_COLOURS.get(c.regime, "tab:gray")
+        colour = ROD_COLOUR if is_rod else regime_colour(c.regime)
         polys = PolyCollection(
             1e3 * c.footprint, facecolors=colour, edgecolors=colour, linewidths=0.3
         )
-        ax.add_collection(polys)
+        axes.add_collection(polys)
         y, z = 1e3 * c.y_m, 1e3 * c.z_m
-        ax.plot(y, z, "k+", ms=8)
+        axes.plot(y, z, "k+", ms=8)
+        if c.on_rod:
+            axes.plot(*(1e3 * c.pivot), "D", color=CONTACT_COLOUR, ms=6)
         if is_rod:
-            ax.annotate("rod", (y, z), textcoords="offset points", xytext=(6, 6))
+            axes.annotate("rod", (y, z), textcoords="offset points", xytext=(6, 6))
             continue
-        ax.annotate(
+        axes.annotate(
             f"{c.body}\nr = {1e3 * c.r_m:.1f} mm\nα = {c.alpha_deg:.1f}°",
             (y, z),
             textcoords="offset points",
@@ -192,12 +216,23 @@ def write_plate_png(crossings: list[Crossing], distance_m: float, path: str | Pa
             fontsize=8,
         )
         ay, az = 1e3 * c.axis * 20  # the body axis direction, 20 mm per unit
-        ax.annotate("", (y + ay, z + az), (y, z), arrowprops={"arrowstyle": "->"})
-    ax.autoscale_view()
-    return _save_plate(fig, ax, f"witness plate at {distance_m:g} m (seen from downrange)", path)
+        axes.annotate("", (y + ay, z + az), (y, z), arrowprops={"arrowstyle": "->"})
+    seen = list(dict.fromkeys(c.regime for c in crossings if c.body != "rod"))
+    legend = [Patch(color=regime_colour(r), label=REGIME_LABELS.get(r, r)) for r in seen]
+    if any(c.on_rod for c in crossings):
+        legend.append(
+            Line2D([], [], marker="D", color=CONTACT_COLOUR, ls="none", label=CONTACT_LABEL)
+        )
+    if legend:
+        axes.legend(handles=legend, loc="upper right", fontsize="small")
+    axes.set_xlabel("Y (mm)")
+    axes.set_ylabel("Z (mm)")
+    axes.autoscale_view()
+    return axes.figure
 
 
-REGIME_COLOURS = {"contact": "#8c8c8c", "interaction": "#e6550d", "free_flight": "#3182bd"}
+def write_plate_png(crossings: list[Crossing], distance_m: float, path: str | Path) -> Path:
+    return save_figure(plate_picture(crossings, distance_m), path, dpi=110)
 
 
 # ---------------------------------------------------------------- Monte Carlo
@@ -249,28 +284,65 @@ def dispersion_ellipse(points, n_sigma: float = 1.0) -> Ellipse:
     )
 
 
+def dispersion_figure(
+    points: dict[str, np.ndarray], distance_m: float, ax: Sequence[Axes] | None = None
+) -> Figure:
+    """One panel per body (petals, then the rod): its crossing points on a
+    plate as offsets from their mean, in units fitted to its own spread, with
+    the 1σ (solid) and 2σ (dashed) ellipses. A common scale would shrink
+    the rod's sub-millimetre cloud and each petal's ellipse to a dot beside
+    the petals' tens of millimetres of separation. `points`: (N, 2) Y, Z in
+    m by body, at least 3 each. `ax`: one Axes per body."""
+    if not points:
+        raise ViewError("dispersion: no body has crossing points")
+    names = list(points)
+    cols = min(len(names), 3)
+    rows = -(-len(names) // cols)
+    if ax is None:
+        figure = new_figure((4.2 * cols, 4.2 * rows + 0.4))
+        grid = figure.subplots(rows, cols, squeeze=False).ravel()
+        for extra in grid[len(names) :]:
+            extra.set_visible(False)
+        ax = list(grid[: len(names)])
+    elif len(ax) != len(names):
+        raise ViewError(f"ax: expected {len(names)} Axes (one per body), got {len(ax)}")
+    for axes, name in zip(ax, names, strict=True):
+        pts = np.asarray(points[name], dtype=float)
+        centre = pts.mean(axis=0)
+        ellipses = [dispersion_ellipse(pts, level) for level in SIGMA_LEVELS]
+        offsets = pts - centre
+        reach = np.vstack([offsets] + [e.outline() - centre for e in ellipses])
+        factor, unit = display_unit(reach, "m")
+        axes.plot(offsets[:, 0] / factor, offsets[:, 1] / factor, ".", ms=3, color="0.35")
+        for e in ellipses:
+            line = (e.outline() - centre) / factor
+            style = "-" if e.n_sigma == 1 else "--"
+            axes.plot(line[:, 0], line[:, 1], style, color="tab:red", label=f"{e.n_sigma:g}σ")
+        axes.set_aspect("equal", adjustable="datalim")
+        axes.grid(True, alpha=0.3)
+        axes.set_xlabel(f"Y − mean ({unit})")
+        axes.set_ylabel(f"Z − mean ({unit})")
+        at, at_unit = display_unit(centre, "m")
+        axes.set_title(
+            f"{name}: {len(pts)} points, mean (Y, Z) = "
+            f"({centre[0] / at:.3g}, {centre[1] / at:.3g}) {at_unit}",
+            fontsize="small",
+        )
+        axes.legend(fontsize="x-small", loc="upper right")
+    figure = ax[0].figure
+    figure.suptitle(f"dispersion at {distance_m:g} m, each body at its own scale")
+    return figure
+
+
 def write_dispersion_png(
     petal_points: dict[str, np.ndarray],
     rod_points: np.ndarray | None,
     distance_m: float,
     path: str | Path,
 ) -> Path:
-    """Scatter of petal crossing points (per petal, (N, 2) Y, Z in m) and of
-    the rod's jump on a plate, with 1σ and 2σ ellipses, axes in mm."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    """The dispersion figure of petal crossing points (per petal, (N, 2) Y, Z
+    in m) and of the rod's jump on a plate, written as PNG."""
     groups = dict(petal_points)
     if rod_points is not None:
         groups["rod"] = np.asarray(rod_points)
-    for name, pts in groups.items():
-        pts = 1e3 * np.asarray(pts, dtype=float)
-        (dots,) = ax.plot(pts[:, 0], pts[:, 1], ".", ms=3, label=name)
-        for level in SIGMA_LEVELS:
-            e = dispersion_ellipse(pts, level).outline()
-            ax.plot(e[:, 0], e[:, 1], "-" if level == 1 else "--", color=dots.get_color())
-    ax.legend(fontsize=8)
-    return _save_plate(fig, ax, f"dispersion at {distance_m:g} m: 1σ (solid), 2σ (dashed)", path)
+    return save_figure(dispersion_figure(groups, distance_m), path, dpi=110)
