@@ -8,8 +8,8 @@ import warnings
 
 import pytest
 
-from sabotsep import Case, CaseError, list_cases, load_case
-from sabotsep.case import PRESETS, CaseWarning
+from sabotsep import Case, CaseError, _core, list_cases, load_case
+from sabotsep.case import CaseWarning, presets
 from sabotsep.units import UnitError, parse_quantity, to_si
 
 pytestmark = pytest.mark.filterwarnings("ignore::sabotsep.case.CaseWarning")
@@ -259,12 +259,13 @@ def test_per_petal_lists_need_asymmetric_discard_and_one_value_per_petal():
 def test_attitude_follows_the_discard_and_planar_needs_symmetric():
     # Symmetric discard keeps the petal in its plane (model.md §4.5).
     symmetric = quiet_load("hvp_009").resolved()
-    assert symmetric.core_dict()["models"]["attitude"] == "planar"
+    assert symmetric.run_choices()["attitude"] == "planar"
     chosen = quiet_load("hvp_009").with_overrides({"models.attitude": "quaternion"})
-    assert chosen.resolved().core_dict()["models"]["attitude"] == "quaternion"
+    assert chosen.resolved().run_choices()["attitude"] == "quaternion"
     # unset, it stays unset when resolved: a resolved case may change its discard
     asymmetric = symmetric.with_overrides({"simulation.discard": "asymmetric"})
-    assert asymmetric.resolved().core_dict()["models"]["attitude"] == "quaternion"
+    assert "attitude" not in asymmetric.resolved().core_dict()["models"]
+    assert asymmetric.resolved().run_choices()["attitude"] == "quaternion"
 
     def planar_asymmetric(d):
         d["simulation"]["discard"] = "asymmetric"
@@ -276,7 +277,16 @@ def test_attitude_follows_the_discard_and_planar_needs_symmetric():
 
 def test_unknown_model_choice():
     errors = rejected(lambda d: d["models"].update(newtonian="bent"))
-    assert errors == {"models.newtonian": "expected 'modified' or 'straight', got 'bent'"}
+    assert errors == {"models.newtonian": "expected one of 'modified', 'straight', got 'bent'"}
+
+
+@pytest.mark.parametrize("field", sorted(_core.model_choices()))
+def test_every_core_choice_is_checked_by_the_case(field):
+    # Each name list the core publishes is the one the case layer checks.
+    section, key = field.split(".")
+    errors = rejected(lambda d: d.setdefault(section, {}).update({key: "no-such-model"}))
+    names = _core.model_choices()[field]
+    assert errors == {field: f"expected one of {', '.join(map(repr, names))}, got 'no-such-model'"}
 
 
 def test_unknown_tableau():
@@ -400,31 +410,57 @@ def test_override_values_are_revalidated():
 
 @pytest.mark.parametrize("preset", ["modified", "original"])
 def test_preset_expands_into_every_choice(preset):
-    resolved = quiet_load("hvp_009").with_overrides({"models.preset": preset}).resolved()
-    for key, value in PRESETS[preset]["models"].items():
-        assert getattr(resolved.models, key) == value
-    assert resolved.solver.method == PRESETS[preset]["solver"]["method"]
-    assert resolved.solver.controller == PRESETS[preset]["solver"]["controller"]
+    # The core expands the preset at run time; the case stores only the preset.
+    case = quiet_load("hvp_009").with_overrides({"models.preset": preset}).resolved()
+    assert case.core_dict()["models"] == {"preset": preset}
+    choices = case.run_choices()
+    assert choices["models"] == presets()[preset]["models"]
+    assert choices["method"] == presets()[preset]["solver"]["method"]
+    assert choices["controller"] == presets()[preset]["solver"]["controller"]
 
 
 def test_original_preset_is_the_papers_old_code():
-    models = quiet_load("hvp_009").with_overrides({"models.preset": "original"}).core_dict()
-    assert models["models"]["scoop_geometry"] == "single_cone"
-    assert models["models"]["newtonian"] == "straight"
-    assert models["models"]["side_faces"] == "cylinder"
-    assert models["solver"]["method"] == "rkf56"
-    assert models["solver"]["controller"] == "halving"
+    choices = quiet_load("hvp_009").with_overrides({"models.preset": "original"}).run_choices()
+    models = choices["models"]
+    assert models["scoop_geometry"] == "single_cone"
+    assert models["newtonian"] == "straight"
+    assert models["side_faces"] == "cylinder"
+    assert models["detached_scoop"] == "parabolic"
+    assert (choices["method"], choices["controller"]) == ("rkf56", "halving")
 
 
 def test_explicit_fields_override_the_preset():
     case = quiet_load("hvp_009").with_overrides(
         {"models.preset": "original", "models.newtonian": "modified", "solver.method": "rkf45"}
     )
-    resolved = case.resolved()
-    assert resolved.models.newtonian == "modified"
-    assert resolved.models.detached_scoop == "parabolic"
-    assert resolved.solver.method == "rkf45"
-    assert resolved.solver.controller == "halving"
+    choices = case.resolved().run_choices()
+    assert choices["models"]["newtonian"] == "modified"
+    assert choices["models"]["detached_scoop"] == "parabolic"
+    assert choices["method"] == "rkf45"
+    assert choices["controller"] == "halving"
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_a_shown_case_changes_preset_as_the_built_in_does(name):
+    # The preset defect: `sabotsep show` then another preset ran the first
+    # preset's models, because the shown case had every choice written out.
+    shown = Case.from_toml(quiet_load(name).show_toml())
+    for preset in ("modified", "original"):
+        direct = quiet_load(name).with_overrides({"models.preset": preset})
+        switched = shown.with_overrides({"models.preset": preset})
+        assert switched.run_choices() == direct.run_choices()
+        assert switched.core_dict() == direct.core_dict()
+
+
+def test_show_states_what_the_preset_supplies():
+    text = quiet_load("hvp_009").with_overrides({"models.newtonian": "straight"}).show_toml()
+    models = text.split("[models]\n", 1)[1].split("\n\n", 1)[0].splitlines()
+    assert models[0] == '# from preset "modified" (they follow models.preset):'
+    assert '# scoop_geometry = "segments"' in models
+    assert 'newtonian = "straight"' in models  # explicit: written, not a comment
+    assert not any(line.startswith("# newtonian") for line in models)
+    solver = text.split("[solver]\n", 1)[1].split("\n\n", 1)[0].splitlines()
+    assert '# method = "rkf78"' in solver and '# controller = "standard"' in solver
 
 
 def test_cylinder_side_faces_do_not_need_a_face_list():
@@ -452,12 +488,12 @@ def test_toml_round_trip(name):
     assert again.core_dict() == case.core_dict()
 
 
-def test_resolved_is_idempotent_and_fully_explicit():
+def test_resolved_is_idempotent_and_keeps_the_preset_unexpanded():
     resolved = quiet_load("hvp_009").resolved()
     assert resolved.resolved() == resolved
-    unset = {key for key, value in resolved.models.model_dump().items() if value is None}
-    # the attitude form alone stays unset: it follows the discard (model.md §4.5)
-    assert unset == {"attitude"}
+    set_ = {key for key, value in resolved.models.model_dump().items() if value is not None}
+    # the preset is expanded by the core at run time, not written into the case
+    assert set_ == {"preset"}
     assert resolved.petal.count == 4 and resolved.petal.half_angle is not None
 
 

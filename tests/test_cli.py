@@ -43,9 +43,12 @@ def test_cases_lists_the_builtins(capsys):
 
 def test_show_prints_the_resolved_case_as_toml(capsys):
     assert main(["show", "hvp_009"]) == EXIT_OK
-    printed = tomllib.loads(capsys.readouterr().out)
+    text = capsys.readouterr().out
+    printed = tomllib.loads(text)
     assert printed == load_case("hvp_009").resolved().to_dict()
-    assert printed["models"]["scoop_geometry"] == "segments"
+    # the preset's choices are stated, as comments: they follow the preset
+    assert printed["models"] == {"preset": "modified"}
+    assert '# scoop_geometry = "segments"' in text
 
 
 def test_show_applies_preset_and_set(capsys):
@@ -53,7 +56,7 @@ def test_show_applies_preset_and_set(capsys):
     assert main(args) == EXIT_OK
     printed = tomllib.loads(capsys.readouterr().out)
     assert printed["freestream"]["pressure"] == "430.0 torr"
-    assert printed["solver"]["method"] == "rkf56"
+    assert printed["models"]["preset"] == "original"
 
 
 def test_run_writes_outputs_and_prints_a_summary(tmp_path, capsys, fake_simulation):
@@ -66,7 +69,7 @@ def test_run_writes_outputs_and_prints_a_summary(tmp_path, capsys, fake_simulati
     for name in ("trajectory.csv", "steps.csv", "summary.json", "case.toml", "trajectory.png"):
         assert (out_dir / name).is_file()
     (case,) = fake_simulation.calls
-    assert case.models.scoop_geometry == "segments"  # simulate gets the resolved case
+    assert case.petal.count == 4  # simulate gets the resolved case
 
 
 def test_run_default_out_dir_is_runs_case(tmp_path, monkeypatch, fake_simulation):
@@ -80,7 +83,7 @@ def test_run_passes_preset_and_overrides(tmp_path, fake_simulation):
     args += ["--set", "freestream.pressure=430 torr", "--set", "solver.rtol=1e-7"]
     assert main(args) == EXIT_OK
     (case,) = fake_simulation.calls
-    assert case.solver.method == "rkf56" and case.solver.rtol == 1e-7
+    assert case.run_choices()["method"] == "rkf56" and case.solver.rtol == 1e-7
     assert case.core_dict()["freestream"]["pressure"] == pytest.approx(430 * 101325 / 760)
 
 
@@ -173,3 +176,32 @@ def test_package_exports_the_simulation_entry_point():
     assert sabotsep.simulate is simulate
     with pytest.raises(AttributeError, match="simulat"):
         sabotsep.simulat  # noqa: B018
+
+
+@pytest.mark.parametrize(
+    ("preset", "free_flight_x_m", "r_mm", "alpha_deg"),
+    [("original", 3.691, 141.5, 80.94), ("modified", 4.321, 32.28, 22.31)],
+)
+def test_a_shown_case_runs_under_the_preset_it_is_given(
+    tmp_path, capsys, preset, free_flight_x_m, r_mm, alpha_deg
+):
+    # The preset defect: `sabotsep show hvp_009 > c.toml; sabotsep run c.toml
+    # --preset original` ran the modified models. The shown file and the
+    # built-in case must give the same run under either preset, and the
+    # paper's two codes their known HVP_009 results (model.md §8.9).
+    assert main(["show", "hvp_009"]) == EXIT_OK
+    shown = tmp_path / "c.toml"
+    shown.write_text(capsys.readouterr().out)
+    summaries = []
+    for source in (str(shown), "hvp_009"):
+        out = tmp_path / f"run_{len(summaries)}"
+        assert main(["run", source, "--preset", preset, "--out", str(out)]) == EXIT_OK
+        summaries.append(json.loads((out / "summary.json").read_text()))
+    from_file, built_in = summaries
+    assert from_file["final"] == built_in["final"]
+    assert from_file["models"] == built_in["models"]
+    assert from_file["models"]["preset"] == preset
+    petal = built_in["final"]["petal1"]
+    assert built_in["free_flight_x_m"] == pytest.approx(free_flight_x_m, abs=5e-4)
+    assert 1e3 * petal["r_m"] == pytest.approx(r_mm, abs=0.05)
+    assert petal["alpha_deg"] == pytest.approx(alpha_deg, abs=0.005)

@@ -144,7 +144,8 @@ def test_case_toml_is_the_resolved_case_and_reloads(tmp_path):
     paths = write_run(fake_result(), case, tmp_path)
     reloaded = load_case(paths["case.toml"])
     assert reloaded == case.resolved()
-    assert reloaded.solver.method == "rkf56"
+    assert reloaded.run_choices()["method"] == "rkf56"
+    assert '# method = "rkf56"' in paths["case.toml"].read_text()  # from the preset
 
 
 def test_summary_json_carries_case_models_and_version(tmp_path):

@@ -64,8 +64,80 @@ def test_a_failed_integration_keeps_what_it_computed():
 def test_the_core_refuses_a_bad_problem_by_field():
     problem = json.loads(sabotsep.load_case("hvp_009").resolved().to_core_json())
     problem["models"]["newtonian"] = "curved"
-    with pytest.raises(sabotsep.ProblemError, match="models.newtonian"):
+    with pytest.raises(sabotsep.ProblemError, match="models.newtonian") as caught:
         sabotsep._core.simulate(json.dumps(problem))
+    err = caught.value
+    assert isinstance(err, sabotsep._core.InvalidFieldError)
+    assert (err.field, err.value, err.expected) == (
+        "models.newtonian",
+        '"curved"',
+        'one of "modified", "straight"',
+    )
+
+
+@pytest.mark.parametrize(
+    ("spoil", "kind", "field"),
+    [
+        (lambda p: p["freestream"].update(gamma=0.9), "InvalidFieldError", "freestream.gamma"),
+        (
+            lambda p: p["initial"].update(release_delay=[0.0]),
+            "InvalidFieldError",
+            "initial.release_delay",
+        ),
+        (lambda p: p.pop("petal"), "ProblemJsonError", None),
+        (lambda p: p["petal"].update(scoop_radii=[0.02, 0.01]), "PetalGeometryError", None),
+    ],
+)
+def test_each_core_error_kind_is_its_own_problem_error(spoil, kind, field):
+    problem = json.loads(sabotsep.load_case("hvp_009").resolved().to_core_json())
+    spoil(problem)
+    with pytest.raises(sabotsep.ProblemError) as caught:
+        sabotsep._core.simulate(json.dumps(problem))
+    assert type(caught.value).__name__ == kind
+    if field is not None:
+        assert caught.value.field == field
+
+
+# The paper's two codes written out in full, as the case layer wrote them
+# before the presets moved into the core (paper §5).
+WRITTEN_OUT = {
+    "modified": {
+        "models.scoop_geometry": "segments",
+        "models.detached_scoop": "linear",
+        "models.newtonian": "modified",
+        "models.side_faces": "actual",
+        "models.pulse": "zukoski",
+        "models.pulse_factor": 1.0,
+        "models.underside_factor": 1.0,
+        "solver.method": "rkf78",
+        "solver.controller": "standard",
+    },
+    "original": {
+        "models.scoop_geometry": "single_cone",
+        "models.detached_scoop": "parabolic",
+        "models.newtonian": "straight",
+        "models.side_faces": "cylinder",
+        "models.pulse": "zukoski",
+        "models.pulse_factor": 1.0,
+        "models.underside_factor": 1.0,
+        "solver.method": "rkf56",
+        "solver.controller": "halving",
+    },
+}
+
+
+@pytest.mark.parametrize("name", sabotsep.case.builtin_names())
+@pytest.mark.parametrize("preset", ["modified", "original"])
+def test_a_preset_runs_as_its_choices_written_out(name, preset):
+    # Expanding the preset in the core changes no result: every built-in case
+    # gives the trajectory of its choices written out (over the other preset).
+    other = "original" if preset == "modified" else "modified"
+    by_preset = sabotsep.simulate(name, {"models.preset": preset})
+    written = sabotsep.simulate(name, {"models.preset": other, **WRITTEN_OUT[preset]})
+    assert by_preset.summary["n_steps"] == written.summary["n_steps"]
+    a, b = by_preset.to_pandas(), written.to_pandas()
+    for column in ("t_s", "r_m", "dr_m", "alpha_deg"):
+        np.testing.assert_allclose(a[column], b[column], rtol=1e-9, atol=0)
 
 
 def test_the_readme_command_runs(tmp_path):

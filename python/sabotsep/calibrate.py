@@ -45,6 +45,8 @@ def parameter_path(name: str) -> str:
 
 def _lookup(case: Case, path: str) -> Any:
     node: Any = case.resolved().to_dict()
+    # a model factor left to the preset has the value the core gives it
+    node["models"] = case.run_choices()["models"] | node["models"]
     for part in path.split("."):
         if not isinstance(node, dict) or part not in node:
             raise CalibrationError(f"case has no field {path!r} to fit")

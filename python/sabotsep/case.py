@@ -375,10 +375,33 @@ TABLEAU_NAMES = tuple(t.key for t in _core.builtin_tableaus())
 DEFAULT_END_TIME = "2.25 ms"  # Table 1 deck line 4 (inferred)
 
 
+# The core's model choices, {"models.newtonian": ["modified", "straight"], ...},
+# and its presets: both have their one home in the core (its models.rs).
+MODEL_CHOICES: dict[str, list[str]] = _core.model_choices()
+
+
+def _choice(field: str) -> Any:
+    """A name from the core's list for `field` (e.g. "models.newtonian")."""
+    names = MODEL_CHOICES[field]
+
+    def known(value: str) -> str:
+        if value not in names:
+            expected = ", ".join(repr(n) for n in names)
+            raise ValueError(f"expected one of {expected}, got {value!r}")
+        return value
+
+    return Annotated[str, AfterValidator(known)]
+
+
+def presets() -> dict[str, dict[str, dict[str, Any]]]:
+    """The core's presets: each a complete model set and its integrator."""
+    return _core.presets()  # type: ignore[no-any-return]
+
+
 class Solver(_Section):
-    method: str | None = None
-    controller: Literal["standard", "pi", "halving"] | None = None
-    propagate: Literal["lower", "higher"] = "lower"
+    method: str | None = None  # unset: the preset's
+    controller: _choice("solver.controller") | None = None  # unset: the preset's
+    propagate: _choice("solver.propagate") | None = None  # unset: the lower order
     rtol: float = Field(default=1e-5, gt=0.0)
     atol: float = Field(default=1e-8, gt=0.0)
     first_step: PositiveTime = Field(default_factory=lambda: Quantity(5e-5, "s"))
@@ -414,73 +437,31 @@ class Solver(_Section):
         return self
 
 
-ScoopGeometry = Literal["segments", "single_cone"]
-DetachedScoop = Literal["linear", "parabolic"]
-Newtonian = Literal["modified", "straight"]
-SideFaceModel = Literal["actual", "cylinder"]
-Pulse = Literal["zukoski", "none"]
-Attitude = Literal["planar", "quaternion", "euler313"]
-Interaction = Literal["paper", "analytic"]
-
-
 class Models(_Section):
-    preset: Literal["modified", "original"] = "modified"
-    scoop_geometry: ScoopGeometry | None = None
-    detached_scoop: DetachedScoop | None = None
-    newtonian: Newtonian | None = None
-    side_faces: SideFaceModel | None = None
-    pulse: Pulse | None = None
+    """The preset and the choices written over it; the core expands the
+    preset at run time, so changing it changes every choice left unset."""
+
+    preset: _choice("models.preset") = "modified"
+    scoop_geometry: _choice("models.scoop_geometry") | None = None
+    detached_scoop: _choice("models.detached_scoop") | None = None
+    newtonian: _choice("models.newtonian") | None = None
+    side_faces: _choice("models.side_faces") | None = None
+    pulse: _choice("models.pulse") | None = None
     pulse_factor: float | None = Field(default=None, ge=0.0)
     underside_factor: float | None = Field(default=None, ge=0.0)
-    attitude: Attitude | None = None
+    underside_choking: _choice("models.underside_choking") | None = None
+    # unset, the attitude form follows the discard (the core's rule)
+    attitude: _choice("models.attitude") | None = None
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)
-    interaction: Interaction = "paper"
+    interaction: _choice("models.interaction") | None = None
+    pivot: _choice("models.pivot") | None = None
 
 
 class Simulation(_Section):
-    discard: Literal["symmetric", "asymmetric"] = "symmetric"
-
-
-# The paper's two codes (§5 of the reading notes). The attitude form is not
-# part of either: it follows the discard (see `default_attitude`).
-PRESETS: dict[str, dict[str, dict[str, Any]]] = {
-    "modified": {
-        "models": {
-            "scoop_geometry": "segments",
-            "detached_scoop": "linear",
-            "newtonian": "modified",
-            "side_faces": "actual",
-            "pulse": "zukoski",
-            "pulse_factor": 1.0,
-            "underside_factor": 1.0,
-        },
-        "solver": {"method": "rkf78", "controller": "standard"},
-    },
-    "original": {
-        "models": {
-            "scoop_geometry": "single_cone",
-            "detached_scoop": "parabolic",
-            "newtonian": "straight",
-            "side_faces": "cylinder",
-            "pulse": "zukoski",
-            "pulse_factor": 1.0,
-            "underside_factor": 1.0,
-        },
-        # eqs. 25–26 are a 5(6) pair, with step doubling and halving
-        "solver": {"method": "rkf56", "controller": "halving"},
-    },
-}
+    discard: _choice("simulation.discard") = "symmetric"
 
 
 # -------------------------------------------------------------------------- case
-
-
-def default_attitude(discard: str) -> str:
-    """Symmetric discard keeps the petal in its plane of symmetry, so its 7
-    planar states are exact (model.md §4.5); asymmetric discard needs all six
-    degrees of freedom, carried as a quaternion (the 3-1-3 angles are
-    singular at θ = 0, where every petal starts)."""
-    return "planar" if discard == "symmetric" else "quaternion"
 
 
 class Case(_Section):
@@ -532,7 +513,7 @@ class Case(_Section):
                 raise FieldError(
                     ("initial", name), f"expected one value per petal ({n}), got {len(values)}"
                 )
-        side_model = self.models.side_faces or PRESETS[self.models.preset]["models"]["side_faces"]
+        side_model = self.models.side_faces or presets()[self.models.preset]["models"]["side_faces"]
         if side_model == "actual" and not self.petal.side_faces:
             raise FieldError(
                 ("petal", "side_faces"),
@@ -568,17 +549,37 @@ class Case(_Section):
         return tomli_w.dumps(self.to_dict())
 
     def resolved(self) -> Case:
-        """Every model choice and solver setting explicit; the preset expanded."""
+        """Every derived setting explicit. The models stay the preset and the
+        explicit choices: the core expands the preset at run time, so a
+        resolved case can still change its preset (see `show_toml`)."""
         data = self.to_dict()
-        preset = PRESETS[self.models.preset]
-        for section in ("models", "solver"):
-            for key, value in preset[section].items():
-                data[section].setdefault(key, value)
         petal = data["petal"]
         petal.setdefault("count", self.petal.petal_count())
         half_angle = Quantity(math.degrees(self.petal.half_angle_si()), "deg")
         petal.setdefault("half_angle", format_quantity(half_angle))
         return Case.from_dict(data, self.meta.name)
+
+    def run_choices(self) -> dict[str, Any]:
+        """Every model and solver choice this case runs with, as the core
+        resolves them: {"preset", "models": {...}, "attitude", "method", ...}."""
+        return _core.run_choices(self.to_core_json())  # type: ignore[no-any-return]
+
+    def show_toml(self) -> str:
+        """The resolved case as TOML, the values its preset supplies stated
+        as comments under [models] and [solver] (they follow the preset)."""
+        text = self.resolved().to_toml()
+        preset = presets()[self.models.preset]
+        for section, explicit in (("models", self.models), ("solver", self.solver)):
+            supplied = [
+                f"# {key} = {tomli_w.dumps({'v': value})[4:].strip()}"
+                for key, value in preset[section].items()
+                if getattr(explicit, key) is None
+            ]
+            if supplied:
+                note = f'# from preset "{self.models.preset}" (they follow models.preset):'
+                header = f"[{section}]\n"
+                text = text.replace(header, header + "\n".join([note, *supplied]) + "\n", 1)
+        return text
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> Case:
         """A new case with fields replaced by dotted path, re-validated:
@@ -682,23 +683,8 @@ class Case(_Section):
                 "end_time": end_time,
                 "max_steps": sol.max_steps,
             },
-            "models": {
-                key: getattr(models, key)
-                for key in (
-                    "scoop_geometry",
-                    "detached_scoop",
-                    "newtonian",
-                    "side_faces",
-                    "pulse",
-                    "pulse_factor",
-                    "underside_factor",
-                )
-            }
-            # unset, the attitude form follows the discard (it stays unset when
-            # resolved, so a resolved case can still change its discard)
-            | {"attitude": models.attitude or default_attitude(case.simulation.discard)}
-            # the core's default is "paper"; sent only when another is chosen
-            | ({} if models.interaction == "paper" else {"interaction": models.interaction}),
+            # the preset and the explicit choices: the core expands the preset
+            "models": models.model_dump(exclude_none=True),
             "simulation": {"discard": case.simulation.discard},
         }
 

@@ -297,7 +297,7 @@ def command_cases() -> int:
 
 
 def command_show(args: argparse.Namespace) -> int:
-    print(prepare_case(args).resolved().to_toml(), end="")
+    print(prepare_case(args).show_toml(), end="")
     return EXIT_OK
 
 
@@ -376,7 +376,8 @@ def command_report(args: argparse.Namespace) -> int:
 
 def run_summary(result: SimulationResult, case: Case) -> str:
     """Steps taken, where free flight began, final r and α per body."""
-    lines = [f"case {case.meta.name} (preset {case.models.preset}, {case.solver.method})"]
+    method = case.run_choices()["method"]
+    lines = [f"case {case.meta.name} (preset {case.models.preset}, {method})"]
     steps = result.summary.get("steps")
     if steps is None and "accepted" in result.step_log:
         steps = int(result.step_log["accepted"].astype(bool).sum())

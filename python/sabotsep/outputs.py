@@ -28,24 +28,21 @@ def write_run(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     resolved = case.resolved()
+    choices = resolved.run_choices()
     paths = {name: out / name for name in (TRAJECTORY_CSV, STEPS_CSV, SUMMARY_JSON, CASE_TOML)}
     result.to_pandas().to_csv(paths[TRAJECTORY_CSV], index=False)
     result.step_log_frame().to_csv(paths[STEPS_CSV], index=False)
     header = f"# The resolved case of this run (sabotsep {__version__}): rerun it with\n"
     header += f"# sabotsep run {CASE_TOML}\n\n"
-    paths[CASE_TOML].write_text(header + resolved.to_toml(), encoding="utf-8")
+    paths[CASE_TOML].write_text(header + resolved.show_toml(), encoding="utf-8")
     summary = {
         **result.summary,
         "error": result.error,
         "sabotsep_version": __version__,
-        # the attitude form as run (unset in the case, it follows the discard)
-        "models": resolved.to_dict()["models"]
-        | {"attitude": resolved.core_dict()["models"]["attitude"]},
-        "solver": {
-            "method": resolved.solver.method,
-            "controller": resolved.solver.controller,
-            "propagate": resolved.solver.propagate,
-        },
+        # every choice as run: the preset expanded by the core
+        "models": {"preset": choices["preset"], **choices["models"]}
+        | {"attitude": choices["attitude"]},
+        "solver": {key: choices[key] for key in ("method", "controller", "propagate")},
         "case": resolved.to_dict(),
     }
     paths[SUMMARY_JSON].write_text(

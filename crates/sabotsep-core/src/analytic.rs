@@ -202,7 +202,6 @@ pub fn solve_spec(spec: &ProblemSpec, stations: &[f64]) -> Result<AnalyticSoluti
 
 /// [`solve`] for the case layer's JSON problem.
 pub fn solve_json(text: &str, stations: &[f64]) -> Result<AnalyticSolution, AnalyticError> {
-    let spec: ProblemSpec =
-        serde_json::from_str(text).map_err(|e| SimError::Spec(format!("problem JSON: {e}")))?;
+    let spec = ProblemSpec::from_json(text)?;
     solve_spec(&spec, stations)
 }

@@ -168,14 +168,9 @@ pub fn run_json(
     options: &BatchOptions,
 ) -> Result<Vec<RunSummary>, BatchError> {
     run_pool(problems, options, |text| {
-        guarded(&options.stations_m, || {
-            match serde_json::from_str::<ProblemSpec>(text) {
-                Ok(spec) => match Problem::from_spec(&spec) {
-                    Ok(p) => run_problem(&p, &options.stations_m),
-                    Err(e) => RunSummary::failed(e.to_string(), &options.stations_m),
-                },
-                Err(e) => RunSummary::failed(format!("problem JSON: {e}"), &options.stations_m),
-            }
+        guarded(&options.stations_m, || match Problem::from_json(text) {
+            Ok(p) => run_problem(&p, &options.stations_m),
+            Err(e) => RunSummary::failed(e.to_string(), &options.stations_m),
         })
     })
 }

@@ -13,4 +13,5 @@ mod finite;
 pub mod gas;
 pub mod geometry;
 pub mod integrate;
+pub mod models;
 pub mod sim;

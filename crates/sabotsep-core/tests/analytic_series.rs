@@ -7,6 +7,7 @@ mod analytic_common;
 use analytic_common::hvp_009;
 use sabotsep_core::analytic::{self, radial_series, AnalyticConstants, AnalyticError};
 use sabotsep_core::integrate::{self, Atol, OdeSystem, Options, RhsError};
+use sabotsep_core::models::ScoopGeometry;
 
 /// r̈ = (F_y cos α + F_z sin α)/m with α = k (V t)², state (r, ṙ).
 struct Eq48 {
@@ -157,7 +158,7 @@ fn single_cone_constants_match_eq_46_re_derived() {
     // One cone θf on [r_i, r_o] (the original code's scoop): eq. 46 as
     // re-derived in model.md §10.3, written out term by term.
     let mut spec = analytic_common::hvp_009_spec("paper");
-    spec.models.scoop_geometry = "single_cone".into();
+    spec.models.scoop_geometry = Some(ScoopGeometry::SingleCone);
     let p = sabotsep_core::sim::Problem::from_spec(&spec).unwrap();
     let c = analytic::constants(&p).unwrap();
     let s = p.scoop[0];
@@ -218,10 +219,14 @@ fn bad_input_is_named() {
     let err = analytic::solve_spec(&spec, &[0.1]).unwrap_err();
     assert_eq!(err, AnalyticError::PitchRate(2.0));
     assert!(err.to_string().contains("initial.pitch_rate = 2"));
-    let mut spec = analytic_common::hvp_009_spec("paper");
-    spec.models.interaction = "other".into();
-    let err = sabotsep_core::sim::Problem::from_spec(&spec).unwrap_err();
-    assert!(err.to_string().contains("models.interaction = other"));
+    let mut v = serde_json::to_value(analytic_common::hvp_009_json("paper")).unwrap();
+    v["models"]["interaction"] = "other".into();
+    let err = sabotsep_core::sim::Problem::from_json(&v.to_string()).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains(r#"models.interaction = "other": expected one of "paper", "analytic""#),
+        "{err}"
+    );
 }
 
 #[test]

@@ -9,6 +9,7 @@ mod geometry_common;
 use nalgebra::Vector3;
 use sabotsep_core::dynamics::state::BodyState;
 use sabotsep_core::integrate::OdeSystem;
+use sabotsep_core::models::{Attitude, Choice, Controller, Discard, Preset, Propagate};
 use sabotsep_core::sim::asymmetric::{initial_state, AsymmetricSystem, Hold, PetalMode};
 use sabotsep_core::sim::spec::*;
 use sabotsep_core::sim::trajectory::rest_to_inertial;
@@ -52,9 +53,9 @@ fn hvp_009(discard: &str, tol: f64, end_time: f64) -> ProblemSpec {
             pitch_rates: None,
         },
         solver: SolverSpec {
-            method: "rkf78".into(),
-            controller: "standard".into(),
-            propagate: "higher".into(),
+            method: Some("rkf78".into()),
+            controller: Some(Controller::Standard),
+            propagate: Some(Propagate::Higher),
             rtol: tol,
             atol: tol,
             first_step: Some(5e-5),
@@ -64,20 +65,12 @@ fn hvp_009(discard: &str, tol: f64, end_time: f64) -> ProblemSpec {
             max_steps: 100_000,
         },
         models: ModelSpec {
-            scoop_geometry: "segments".into(),
-            detached_scoop: "linear".into(),
-            newtonian: "modified".into(),
-            side_faces: "actual".into(),
-            pulse: "zukoski".into(),
-            pulse_factor: 1.0,
-            underside_factor: 1.0,
-            underside_choking: "never".into(),
-            attitude: "quaternion".into(),
-            pivot: "aft_end".into(),
-            interaction: "paper".into(),
+            preset: Preset::Modified,
+            attitude: Some(Attitude::Quaternion),
+            ..ModelSpec::default()
         },
         simulation: SimulationSpec {
-            discard: discard.into(),
+            discard: Discard::parse(discard).expect("a discard"),
         },
     }
 }
@@ -109,7 +102,7 @@ fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
     sym_spec.solver.first_step = Some(2e-6);
     sym_spec.solver.max_step = Some(2e-6);
     let mut asym_spec = sym_spec.clone();
-    asym_spec.simulation.discard = "asymmetric".into();
+    asym_spec.simulation.discard = Discard::Asymmetric;
     let sym = run(&sym_spec);
     let asym = run(&asym_spec);
     assert_eq!(sym.n_rejected, 0);
@@ -313,10 +306,10 @@ fn missing_rod_data_and_wrong_list_lengths_are_refused_by_name() {
 
     // Each petal of an asymmetric discard leaves its plane: no planar form.
     let mut spec = hvp_009("asymmetric", 1e-8, 1e-4);
-    spec.models.attitude = "planar".into();
+    spec.models.attitude = Some(Attitude::Planar);
     let e = Problem::from_spec(&spec).unwrap_err().to_string();
     assert!(
-        e.contains("models.attitude = planar") && e.contains("asymmetric"),
+        e.contains(r#"models.attitude = "planar""#) && e.contains("asymmetric"),
         "{e}"
     );
 

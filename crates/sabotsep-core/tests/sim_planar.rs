@@ -5,6 +5,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use sabotsep_core::dynamics::{derivative, AttitudeForm, BodyState};
 use sabotsep_core::integrate::OdeSystem;
+use sabotsep_core::models::{Attitude, Choice};
 use sabotsep_core::sim::symmetric::{rest_state, FreePhase};
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, Regime, Trajectory};
 
@@ -12,7 +13,7 @@ const HVP_009: &str = include_str!("data/hvp_009.json");
 
 fn problem(attitude: &str) -> Problem {
     let mut spec: ProblemSpec = serde_json::from_str(HVP_009).expect("fixture parses");
-    spec.models.attitude = attitude.into();
+    spec.models.attitude = Some(Attitude::parse(attitude).expect("an attitude form"));
     Problem::from_spec(&spec).expect("valid problem")
 }
 

@@ -1,5 +1,6 @@
 //! The symmetric-discard simulation (model.md §7) on the paper's HVP_009.
 
+use sabotsep_core::models::ScoopGeometry;
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
 const HVP_009: &str = include_str!("data/hvp_009.json");
@@ -21,7 +22,7 @@ fn last(tr: &Trajectory, body: &str, column: &str) -> f64 {
 fn two_integrators_and_tolerances_agree() {
     let coarse = simulate(&Problem::from_spec(&spec()).unwrap());
     let mut fine = spec();
-    fine.solver.method = "dopri54".into();
+    fine.solver.method = Some("dopri54".into());
     fine.solver.rtol = 1e-10;
     fine.solver.atol = 1e-12;
     fine.solver.max_step = Some(2e-5);
@@ -86,32 +87,62 @@ fn the_original_codes_single_cone_is_the_decks_150_degrees() {
     // Paper Table 1: the original deck's THETF is 150°; the single cone
     // through the modified deck's end points is 149.2° (model.md §7.1).
     let mut s = spec();
-    s.models.scoop_geometry = "single_cone".into();
+    s.models.scoop_geometry = Some(ScoopGeometry::SingleCone);
     let p = Problem::from_spec(&s).unwrap();
     assert_eq!(p.scoop.len(), 1);
     let theta = p.scoop[0].theta.to_degrees();
     assert!((theta - 150.0).abs() < 1.0, "single cone at {theta}°");
 }
 
-/// A field name and a way to spoil it.
-type Spoiler = (&'static str, fn(&mut ProblemSpec));
+/// A field path, a bad value for it, and the expectation the error must state.
+type Spoiler = (&'static str, serde_json::Value, &'static str);
 
 #[test]
 fn bad_fields_are_refused_by_name() {
-    let cases: [Spoiler; 4] = [
-        ("models.newtonian", |s| s.models.newtonian = "curved".into()),
-        ("solver.controller", |s| {
-            s.solver.controller = "bang-bang".into()
-        }),
-        ("projectile.velocity", |s| s.projectile.velocity = 100.0),
-        ("freestream.gamma", |s| s.freestream.gamma = 0.9),
+    let cases: [Spoiler; 6] = [
+        (
+            "models.newtonian",
+            "curved".into(),
+            r#"one of "modified", "straight""#,
+        ),
+        (
+            "solver.controller",
+            "bang-bang".into(),
+            r#"one of "standard", "pi", "halving""#,
+        ),
+        (
+            "simulation.discard",
+            3.into(),
+            r#"one of "symmetric", "asymmetric""#,
+        ),
+        (
+            "models.preset",
+            "new".into(),
+            r#"one of "modified", "original""#,
+        ),
+        ("projectile.velocity", 100.0.into(), "a supersonic speed"),
+        ("freestream.gamma", 0.9.into(), "a number > 1"),
     ];
-    for (field, spoil) in cases {
-        let mut s = spec();
-        spoil(&mut s);
-        match Problem::from_spec(&s) {
-            Err(SimError::Spec(msg)) => assert!(msg.contains(field), "{msg}"),
-            other => panic!("{field}: expected a spec error, got {other:?}"),
+    for (path, value, expectation) in cases {
+        let mut v: serde_json::Value = serde_json::from_str(HVP_009).unwrap();
+        let (section, key) = path.split_once('.').unwrap();
+        v[section][key] = value.clone();
+        match Problem::from_json(&v.to_string()) {
+            Err(SimError::InvalidField {
+                field,
+                value: shown,
+                expected,
+            }) => {
+                assert_eq!(field, path);
+                // A name is shown quoted, a number as Rust prints it.
+                let as_given = match value.as_f64() {
+                    Some(x) => x.to_string(),
+                    None => value.to_string(),
+                };
+                assert_eq!(shown, as_given);
+                assert!(expected.contains(expectation), "{expected}");
+            }
+            other => panic!("{path}: expected an invalid-field error, got {other:?}"),
         }
     }
 }

@@ -6,8 +6,10 @@ use pyo3::prelude::*;
 mod analytic;
 mod batch;
 mod deck;
+mod errors;
 mod gas;
 mod integrate;
+mod models;
 mod sim;
 mod view;
 
@@ -17,8 +19,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analytic::register(m)?;
     batch::register(m)?;
     deck::register(m)?;
+    errors::register(m)?;
     gas::register(m)?;
     integrate::register(m)?;
+    models::register(m)?;
     sim::register(m)?;
     view::register(m)?;
     Ok(())

@@ -8,12 +8,7 @@ use sabotsep_core::integrate::{self, OdeSystem};
 use sabotsep_core::sim::symmetric::{free_scales, rest_state, solve_plain, FreePhase};
 use sabotsep_core::sim::{self, Outcome, Problem, Regime};
 
-pyo3::create_exception!(
-    _core,
-    ProblemError,
-    PyValueError,
-    "The problem handed to the core is invalid."
-);
+use crate::errors::problem_error;
 
 fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
@@ -101,7 +96,7 @@ fn simulate<'py>(py: Python<'py>, problem_json: &str) -> PyResult<Bound<'py, PyD
     let text = problem_json.to_owned();
     let outcome = py
         .detach(move || sim::simulate_json(&text))
-        .map_err(|e| ProblemError::new_err(e.to_string()))?;
+        .map_err(problem_error)?;
     outcome_to_dict(py, outcome)
 }
 
@@ -128,8 +123,7 @@ impl PetalOde {
     #[new]
     #[pyo3(signature = (problem_json, regime = "interaction", on_rod = true))]
     fn new(problem_json: &str, regime: &str, on_rod: bool) -> PyResult<Self> {
-        let problem =
-            Problem::from_json(problem_json).map_err(|e| ProblemError::new_err(e.to_string()))?;
+        let problem = Problem::from_json(problem_json).map_err(problem_error)?;
         let regime = match regime {
             "interaction" => Regime::Interaction,
             "free_flight" => Regime::FreeFlight,
@@ -209,9 +203,7 @@ impl PetalOde {
 /// petal's geometry at the case's density, or None (core `sim::mass_check`).
 #[pyfunction]
 fn mass_check<'py>(py: Python<'py>, problem_json: &str) -> PyResult<Option<Bound<'py, PyDict>>> {
-    let Some(c) =
-        sim::mass_check(problem_json).map_err(|e| ProblemError::new_err(e.to_string()))?
-    else {
+    let Some(c) = sim::mass_check(problem_json).map_err(problem_error)? else {
         return Ok(None);
     };
     let d = PyDict::new(py);
@@ -236,6 +228,5 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(mass_check, m)?)?;
     m.add_class::<PetalOde>()?;
-    m.add("ProblemError", m.py().get_type::<ProblemError>())?;
     Ok(())
 }

@@ -8,7 +8,9 @@ import platform
 from html import escape
 from pathlib import Path
 from string import Template
+from typing import Any
 
+from sabotsep.case import Case
 from sabotsep.report.figures import draw_all
 from sabotsep.report.paper import (
     NOT_REPRODUCED,
@@ -249,22 +251,29 @@ def write_cases(study: Study, out_dir: Path) -> None:
         (out_dir / _case_file(run)).write_text(header + run.case.to_toml(), encoding="utf-8")
 
 
+def _settings(case: Case) -> dict[str, Any]:
+    """A case's model and solver choices by dotted field, as run."""
+    choices = case.run_choices()
+    models = {"preset": choices["preset"], **choices["models"], "attitude": choices["attitude"]}
+    return {f"models.{k}": v for k, v in models.items()} | {
+        f"solver.{k}": choices[k] for k in ("method", "controller", "propagate")
+    }
+
+
 def provenance_html(study: Study, command: str) -> str:
-    modified = study.comparisons[0].modified.case.to_dict()
+    # every choice as the core resolves it from the preset
+    modified = _settings(study.comparisons[0].modified.case)
     original_run = study.comparisons[0].original
-    original = original_run.case.to_dict() if original_run else None
-    variant_rows = []
-    for section in ("models", "solver"):
-        for key, value in modified[section].items():
-            other = original[section].get(key, "") if original else ""
-            variant_rows.append(
-                [f"<code>{section}.{escape(key)}</code>", escape(str(value)), escape(str(other))]
-            )
+    original = _settings(original_run.case) if original_run else {}
+    variant_rows = [
+        [f"<code>{escape(key)}</code>", escape(str(value)), escape(str(original.get(key, "")))]
+        for key, value in modified.items()
+    ]
     variants = _table(["setting", "modified code", "original code"], variant_rows)
     run_rows = []
     for run in study.runs:
         case = run.case.to_dict()
-        solver = case["solver"]
+        solver = case["solver"] | run.case.run_choices()
         run_rows.append(
             [
                 f'<a href="{escape(_case_file(run))}">{escape(run.key)}</a>',

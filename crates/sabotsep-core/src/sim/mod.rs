@@ -2,6 +2,7 @@
 //! rod, through the interaction region, into Newtonian free flight.
 
 pub mod asymmetric;
+pub mod error;
 pub mod petal;
 pub mod problem;
 pub mod spec;
@@ -10,8 +11,10 @@ pub mod trajectory;
 
 use crate::geometry::{compare_mass_properties, MassComparison};
 
-pub use problem::{Discard, Problem, SimError};
-pub use spec::ProblemSpec;
+pub use crate::models::Discard;
+pub use error::SimError;
+pub use problem::Problem;
+pub use spec::{ProblemSpec, RunChoices};
 pub use trajectory::{Regime, RodDisturbance, Trajectory};
 
 /// A simulation's result: everything computed, and the error that stopped it
@@ -34,8 +37,7 @@ pub fn simulate(problem: &Problem) -> Outcome {
 /// from the petal's geometry at the case's material density (model.md §5.6);
 /// `None` when the case gives no density or uses the computed ones.
 pub fn mass_check(text: &str) -> Result<Option<MassComparison>, SimError> {
-    let spec: ProblemSpec =
-        serde_json::from_str(text).map_err(|e| SimError::Spec(format!("problem JSON: {e}")))?;
+    let spec = ProblemSpec::from_json(text)?;
     let petal = &spec.petal;
     match petal.density {
         Some(density) if petal.mass_properties == "given" => {

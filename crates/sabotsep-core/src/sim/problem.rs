@@ -1,9 +1,10 @@
-//! A validated, SI problem built from a [`ProblemSpec`] (model.md §7.1).
+//! A validated, SI problem built from a [`ProblemSpec`] (model.md §7.1), one
+//! section at a time.
 
 use nalgebra::Vector3;
-use thiserror::Error;
 
-use super::spec::ProblemSpec;
+use super::spec::{ProblemSpec, RunChoices};
+pub use super::SimError;
 use crate::aero::analytic_pressures::{AnalyticPressures, InteractionVariant};
 use crate::aero::flow::{FlowState, Freestream};
 use crate::aero::freeflight::FreeFlightSurfaces;
@@ -13,25 +14,13 @@ use crate::aero::underside::{ChokingJudgement, PlateauCorrelation, UndersideMode
 use crate::aero::AeroError;
 use crate::dynamics::state::AttitudeForm;
 use crate::dynamics::MassProperties;
-use crate::geometry::{ConicalStrip, GeometryError, PetalGeometry};
-use crate::integrate::{
-    self, Atol, BlindGuard, Controller, Options, Propagate, Tableau, TableauError,
-};
-
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum SimError {
-    #[error("{0}")]
-    Spec(String),
-    #[error("petal geometry: {0}")]
-    Geometry(#[from] GeometryError),
-    #[error("flow model: {0}")]
-    Aero(#[from] AeroError),
-    #[error("solver.method: {0}")]
-    Tableau(#[from] TableauError),
-}
+use crate::geometry::{ConicalStrip, PetalGeometry};
+use crate::integrate::{self, Atol, BlindGuard, Options, Tableau};
+pub use crate::models::Discard;
+use crate::models::{self, Attitude, ModelSet};
 
 fn bad(field: &str, value: impl std::fmt::Display, expected: &str) -> SimError {
-    SimError::Spec(format!("{field} = {value}: expected {expected}"))
+    SimError::invalid(field, value, expected)
 }
 
 fn positive(field: &str, v: f64) -> Result<f64, SimError> {
@@ -40,14 +29,6 @@ fn positive(field: &str, v: f64) -> Result<f64, SimError> {
     } else {
         Err(bad(field, v, "a positive finite number"))
     }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Discard {
-    /// One petal computed, the others by symmetry; the rod undisturbed.
-    Symmetric,
-    /// Every petal its own body, the rod a free body reacting to them (model.md §7.6).
-    Asymmetric,
 }
 
 /// The rod as a rigid body (asymmetric discard, model.md §7.6): body x along
@@ -99,277 +80,43 @@ pub struct Problem {
     pub discard: Discard,
     /// The rod and per-petal data; present for asymmetric discard only.
     pub asymmetric: Option<AsymmetricInputs>,
-    /// The model choices by name, as reported with the results.
-    pub model_names: Vec<(String, String)>,
+    /// Every model and solver choice the run uses, resolved from the preset.
+    pub choices: RunChoices,
+}
+
+/// The flow-model section: what the interaction and free-flight models load.
+struct FlowModels {
+    scoop: Vec<ConicalStrip>,
+    interaction: InteractionVariant,
+    newtonian: NewtonianModel,
+    interaction_surfaces: InteractionSurfaces,
+    free_surfaces: FreeFlightSurfaces,
+    pivot: Vector3<f64>,
+}
+
+/// The solver section: the table, its step control and the output grid.
+struct SolverSection {
+    tableau: Tableau,
+    options: Options,
+    output_interval: f64,
+    end_time: f64,
 }
 
 impl Problem {
     /// Parse and validate the case layer's JSON.
     pub fn from_json(text: &str) -> Result<Self, SimError> {
-        let spec: ProblemSpec =
-            serde_json::from_str(text).map_err(|e| SimError::Spec(format!("problem JSON: {e}")))?;
-        Self::from_spec(&spec)
+        Self::from_spec(&ProblemSpec::from_json(text)?)
     }
 
     pub fn from_spec(spec: &ProblemSpec) -> Result<Self, SimError> {
-        let fs = &spec.freestream;
-        let free = Freestream {
-            pressure: positive("freestream.pressure", fs.pressure)?,
-            density: positive("freestream.density", fs.density)?,
-            gamma: fs.gamma,
-            speed_of_sound: positive("freestream.speed_of_sound", fs.speed_of_sound)?,
-        };
-        if !(free.gamma.is_finite() && free.gamma > 1.0) {
-            return Err(bad("freestream.gamma", free.gamma, "a number > 1"));
-        }
-        let velocity = positive("projectile.velocity", spec.projectile.velocity)?;
-        if velocity <= free.speed_of_sound {
-            return Err(bad(
-                "projectile.velocity",
-                velocity,
-                "a supersonic speed (greater than freestream.speed_of_sound)",
-            ));
-        }
-        let flow = FlowState::new(free, velocity).map_err(AeroError::from)?;
+        let choices = spec.choices();
+        let flow = flow_of(spec)?;
         let rod_radius = positive("projectile.rod_radius", spec.projectile.rod_radius)?;
         let geometry = PetalGeometry::new(&spec.petal)?;
-        let m = &spec.models;
-
-        let scoop = match m.scoop_geometry.as_str() {
-            "segments" => geometry.scoop.clone(),
-            "single_cone" => vec![single_cone(&geometry.scoop)],
-            other => {
-                return Err(bad(
-                    "models.scoop_geometry",
-                    other,
-                    "\"segments\" or \"single_cone\"",
-                ))
-            }
-        };
-        let detached = match m.detached_scoop.as_str() {
-            "linear" => DetachedShape::Linear,
-            "parabolic" => DetachedShape::Parabolic,
-            other => {
-                return Err(bad(
-                    "models.detached_scoop",
-                    other,
-                    "\"linear\" or \"parabolic\"",
-                ))
-            }
-        };
-        let plateau = match m.pulse.as_str() {
-            "zukoski" | "none" => PlateauCorrelation::default(),
-            other => return Err(bad("models.pulse", other, "\"zukoski\" or \"none\"")),
-        };
-        let pulse_factor = if m.pulse == "none" {
-            0.0
-        } else {
-            m.pulse_factor
-        };
-        if !(pulse_factor.is_finite() && pulse_factor >= 0.0) {
-            return Err(bad("models.pulse_factor", m.pulse_factor, "a number ≥ 0"));
-        }
-        if !(m.underside_factor.is_finite() && m.underside_factor >= 0.0) {
-            return Err(bad(
-                "models.underside_factor",
-                m.underside_factor,
-                "a number ≥ 0",
-            ));
-        }
-        let choking = match m.underside_choking.as_str() {
-            "never" => ChokingJudgement::Never,
-            "exit_narrower" => ChokingJudgement::ExitNarrowerThanInlet,
-            other => {
-                return Err(bad(
-                    "models.underside_choking",
-                    other,
-                    "\"never\" or \"exit_narrower\"",
-                ))
-            }
-        };
-        let underside = UndersideModel {
-            plateau,
-            pulse_factor,
-            choking,
-            ..UndersideModel::default()
-        };
-        let paper = InteractionModel {
-            detached,
-            underside,
-            corner: underside
-                .expansion(scoop[0].theta, free.gamma, flow.mach)
-                .map_err(AeroError::from)?,
-            underside_factor: m.underside_factor,
-        };
-        let interaction = match m.interaction.as_str() {
-            "paper" => InteractionVariant {
-                paper,
-                analytic: None,
-            },
-            "analytic" => InteractionVariant {
-                paper,
-                analytic: Some(
-                    AnalyticPressures::new(&flow, scoop[0].theta, paper.underside.expansion_limit)
-                        .map_err(SimError::Aero)?,
-                ),
-            },
-            other => {
-                return Err(bad(
-                    "models.interaction",
-                    other,
-                    "\"paper\" or \"analytic\"",
-                ))
-            }
-        };
-        let newtonian = match m.newtonian.as_str() {
-            "modified" => NewtonianModel::Modified {
-                cp_max: flow.cp_max_modified,
-            },
-            "straight" => NewtonianModel::Straight,
-            other => {
-                return Err(bad(
-                    "models.newtonian",
-                    other,
-                    "\"modified\" or \"straight\"",
-                ))
-            }
-        };
-        let free_side_faces = match m.side_faces.as_str() {
-            "actual" => geometry.side_faces.clone(),
-            "cylinder" => geometry.cylinder_side_faces(),
-            other => {
-                return Err(bad(
-                    "models.side_faces",
-                    other,
-                    "\"actual\" or \"cylinder\"",
-                ))
-            }
-        };
-        let u = &geometry.underside;
-        let interaction_surfaces = InteractionSurfaces::new(
-            &scoop,
-            u.z1 - u.z0,
-            u.r,
-            &geometry.side_faces,
-            geometry.half_angle,
-        )
-        .map_err(SimError::Aero)?;
-        let free_surfaces = FreeFlightSurfaces::new(
-            &scoop,
-            &geometry.base,
-            &geometry.outer,
-            &geometry.underside,
-            &free_side_faces,
-            geometry.half_angle,
-        )
-        .map_err(SimError::Aero)?;
-        let attitude = match m.attitude.as_str() {
-            "quaternion" => AttitudeForm::Quaternion,
-            "euler313" => AttitudeForm::Euler313,
-            "planar" => AttitudeForm::Planar,
-            other => {
-                return Err(bad(
-                    "models.attitude",
-                    other,
-                    "\"planar\", \"quaternion\" or \"euler313\"",
-                ))
-            }
-        };
-        // model.md §7.3: the aft end of the underside is the contact.
-        let pivot = match m.pivot.as_str() {
-            "aft_end" => Vector3::new(0.0, geometry.underside.r, geometry.underside.z0),
-            other => return Err(bad("models.pivot", other, "\"aft_end\"")),
-        };
-        let discard = match spec.simulation.discard.as_str() {
-            "symmetric" => Discard::Symmetric,
-            "asymmetric" => Discard::Asymmetric,
-            other => {
-                return Err(bad(
-                    "simulation.discard",
-                    other,
-                    "\"symmetric\" or \"asymmetric\"",
-                ))
-            }
-        };
-        // Each petal of an asymmetric discard moves out of its plane.
-        if discard == Discard::Asymmetric && attitude == AttitudeForm::Planar {
-            return Err(bad(
-                "models.attitude",
-                "planar",
-                "\"quaternion\" or \"euler313\" for simulation.discard = \"asymmetric\"",
-            ));
-        }
-        let asymmetric = asymmetric_inputs(spec, discard, geometry.count)?;
-
-        let s = &spec.solver;
-        // A built-in table by name, or a user's table file (model.md §3.2).
-        let tableau = if s.method.ends_with(".json") || s.method.ends_with(".toml") {
-            Tableau::from_file(&s.method)?
-        } else {
-            integrate::builtin(&s.method)?
-        };
-        let controller = match s.controller.as_str() {
-            "standard" => Controller::Standard,
-            "pi" => Controller::Pi,
-            "halving" => Controller::Halving,
-            other => {
-                return Err(bad(
-                    "solver.controller",
-                    other,
-                    "\"standard\", \"pi\" or \"halving\"",
-                ))
-            }
-        };
-        let propagate = match s.propagate.as_str() {
-            "lower" => Propagate::Lower,
-            "higher" => Propagate::Higher,
-            other => return Err(bad("solver.propagate", other, "\"lower\" or \"higher\"")),
-        };
-        let end_time = positive("solver.end_time", s.end_time)?;
-        let output_interval = positive("solver.output_interval", s.output_interval)?;
-        positive("solver.rtol", s.rtol)?;
-        positive("solver.atol", s.atol)?;
-        if s.max_steps == 0 {
-            return Err(bad("solver.max_steps", 0, "at least 1"));
-        }
-        let options = Options {
-            rtol: s.rtol,
-            atol: Atol::Scalar(s.atol),
-            controller,
-            propagate,
-            h0: s
-                .first_step
-                .map(|h| positive("solver.first_step", h))
-                .transpose()?,
-            h_max: s
-                .max_step
-                .map(|h| positive("solver.max_step", h))
-                .transpose()?
-                .unwrap_or(f64::INFINITY),
-            max_steps: s.max_steps,
-            record_steps: true,
-            // No state of a petal has a derivative that depends on t alone,
-            // so the Fehlberg pairs' blind estimate cannot bite (model.md §3.6, §7.3.3).
-            blind_guard: BlindGuard::Off,
-            ..Options::default()
-        };
-        let model_names = [
-            ("interaction", &m.interaction),
-            ("scoop_geometry", &m.scoop_geometry),
-            ("detached_scoop", &m.detached_scoop),
-            ("newtonian", &m.newtonian),
-            ("side_faces", &m.side_faces),
-            ("pulse", &m.pulse),
-            ("underside_choking", &m.underside_choking),
-            ("attitude", &m.attitude),
-            ("pivot", &m.pivot),
-            ("method", &s.method),
-            ("controller", &s.controller),
-            ("propagate", &s.propagate),
-        ]
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
+        let models = flow_models(&choices.models, &geometry, &flow)?;
+        let attitude = attitude_of(&choices)?;
+        let asymmetric = asymmetric_inputs(spec, choices.discard, geometry.count)?;
+        let solver = solver_of(spec, &choices)?;
         if !spec.initial.pitch_rate.is_finite() {
             return Err(bad(
                 "initial.pitch_rate",
@@ -381,25 +128,217 @@ impl Problem {
             name: spec.name.clone(),
             flow,
             rod_radius,
-            interaction_surfaces,
             geometry,
-            scoop,
-            interaction,
-            newtonian,
-            free_surfaces,
-            pivot,
+            scoop: models.scoop,
+            interaction: models.interaction,
+            newtonian: models.newtonian,
+            free_surfaces: models.free_surfaces,
+            interaction_surfaces: models.interaction_surfaces,
+            pivot: models.pivot,
             attitude,
-            tableau,
-            options,
-            atol: s.atol,
-            output_interval,
-            end_time,
+            tableau: solver.tableau,
+            options: solver.options,
+            atol: spec.solver.atol,
+            output_interval: solver.output_interval,
+            end_time: solver.end_time,
             initial_pitch_rate: spec.initial.pitch_rate,
-            discard,
+            discard: choices.discard,
             asymmetric,
-            model_names,
+            choices,
         })
     }
+}
+
+/// The freestream and the flight speed (model.md §1).
+fn flow_of(spec: &ProblemSpec) -> Result<FlowState, SimError> {
+    let fs = &spec.freestream;
+    let free = Freestream {
+        pressure: positive("freestream.pressure", fs.pressure)?,
+        density: positive("freestream.density", fs.density)?,
+        gamma: fs.gamma,
+        speed_of_sound: positive("freestream.speed_of_sound", fs.speed_of_sound)?,
+    };
+    if !(free.gamma.is_finite() && free.gamma > 1.0) {
+        return Err(bad("freestream.gamma", free.gamma, "a number > 1"));
+    }
+    let velocity = positive("projectile.velocity", spec.projectile.velocity)?;
+    if velocity <= free.speed_of_sound {
+        return Err(bad(
+            "projectile.velocity",
+            velocity,
+            "a supersonic speed (greater than freestream.speed_of_sound)",
+        ));
+    }
+    Ok(FlowState::new(free, velocity).map_err(AeroError::from)?)
+}
+
+/// The `[models]` section: every flow model, formed once for this geometry
+/// and flow (model.md §6, §7.1).
+fn flow_models(
+    m: &ModelSet,
+    geometry: &PetalGeometry,
+    flow: &FlowState,
+) -> Result<FlowModels, SimError> {
+    let scoop = match m.scoop_geometry {
+        models::ScoopGeometry::Segments => geometry.scoop.clone(),
+        models::ScoopGeometry::SingleCone => vec![single_cone(&geometry.scoop)],
+    };
+    let detached = match m.detached_scoop {
+        models::DetachedScoop::Linear => DetachedShape::Linear,
+        models::DetachedScoop::Parabolic => DetachedShape::Parabolic,
+    };
+    let pulse_factor = match m.pulse {
+        models::Pulse::Zukoski => m.pulse_factor,
+        models::Pulse::None => 0.0,
+    };
+    if !(pulse_factor.is_finite() && pulse_factor >= 0.0) {
+        return Err(bad("models.pulse_factor", m.pulse_factor, "a number ≥ 0"));
+    }
+    if !(m.underside_factor.is_finite() && m.underside_factor >= 0.0) {
+        return Err(bad(
+            "models.underside_factor",
+            m.underside_factor,
+            "a number ≥ 0",
+        ));
+    }
+    let choking = match m.underside_choking {
+        models::UndersideChoking::Never => ChokingJudgement::Never,
+        models::UndersideChoking::ExitNarrower => ChokingJudgement::ExitNarrowerThanInlet,
+    };
+    let underside = UndersideModel {
+        plateau: PlateauCorrelation::default(),
+        pulse_factor,
+        choking,
+        ..UndersideModel::default()
+    };
+    let gamma = flow.free.gamma;
+    let paper = InteractionModel {
+        detached,
+        underside,
+        corner: underside
+            .expansion(scoop[0].theta, gamma, flow.mach)
+            .map_err(AeroError::from)?,
+        underside_factor: m.underside_factor,
+    };
+    let analytic = match m.interaction {
+        models::Interaction::Paper => None,
+        models::Interaction::Analytic => Some(AnalyticPressures::new(
+            flow,
+            scoop[0].theta,
+            paper.underside.expansion_limit,
+        )?),
+    };
+    let newtonian = match m.newtonian {
+        models::Newtonian::Modified => NewtonianModel::Modified {
+            cp_max: flow.cp_max_modified,
+        },
+        models::Newtonian::Straight => NewtonianModel::Straight,
+    };
+    let free_side_faces = match m.side_faces {
+        models::SideFaces::Actual => geometry.side_faces.clone(),
+        models::SideFaces::Cylinder => geometry.cylinder_side_faces(),
+    };
+    let u = &geometry.underside;
+    let interaction_surfaces = InteractionSurfaces::new(
+        &scoop,
+        u.z1 - u.z0,
+        u.r,
+        &geometry.side_faces,
+        geometry.half_angle,
+    )?;
+    let free_surfaces = FreeFlightSurfaces::new(
+        &scoop,
+        &geometry.base,
+        &geometry.outer,
+        &geometry.underside,
+        &free_side_faces,
+        geometry.half_angle,
+    )?;
+    // model.md §7.3: the aft end of the underside is the contact.
+    let pivot = match m.pivot {
+        models::Pivot::AftEnd => Vector3::new(0.0, u.r, u.z0),
+    };
+    Ok(FlowModels {
+        scoop,
+        interaction: InteractionVariant { paper, analytic },
+        newtonian,
+        interaction_surfaces,
+        free_surfaces,
+        pivot,
+    })
+}
+
+/// The attitude states, checked against the discard: each petal of an
+/// asymmetric discard moves out of its plane (model.md §4.5).
+fn attitude_of(choices: &RunChoices) -> Result<AttitudeForm, SimError> {
+    let form = match choices.attitude {
+        Attitude::Quaternion => AttitudeForm::Quaternion,
+        Attitude::Euler313 => AttitudeForm::Euler313,
+        Attitude::Planar => AttitudeForm::Planar,
+    };
+    if choices.discard == Discard::Asymmetric && form == AttitudeForm::Planar {
+        return Err(bad(
+            "models.attitude",
+            "\"planar\"",
+            "\"quaternion\" or \"euler313\" for simulation.discard = \"asymmetric\"",
+        ));
+    }
+    Ok(form)
+}
+
+/// The `[solver]` section (model.md §3).
+fn solver_of(spec: &ProblemSpec, choices: &RunChoices) -> Result<SolverSection, SimError> {
+    let s = &spec.solver;
+    let method = &choices.method;
+    // A built-in table by name, or a user's table file (model.md §3.2).
+    let tableau = if method.ends_with(".json") || method.ends_with(".toml") {
+        Tableau::from_file(method)?
+    } else {
+        integrate::builtin(method)?
+    };
+    let controller = match choices.controller {
+        models::Controller::Standard => integrate::Controller::Standard,
+        models::Controller::Pi => integrate::Controller::Pi,
+        models::Controller::Halving => integrate::Controller::Halving,
+    };
+    let propagate = match choices.propagate {
+        models::Propagate::Lower => integrate::Propagate::Lower,
+        models::Propagate::Higher => integrate::Propagate::Higher,
+    };
+    let end_time = positive("solver.end_time", s.end_time)?;
+    let output_interval = positive("solver.output_interval", s.output_interval)?;
+    positive("solver.rtol", s.rtol)?;
+    positive("solver.atol", s.atol)?;
+    if s.max_steps == 0 {
+        return Err(bad("solver.max_steps", 0, "at least 1"));
+    }
+    let options = Options {
+        rtol: s.rtol,
+        atol: Atol::Scalar(s.atol),
+        controller,
+        propagate,
+        h0: s
+            .first_step
+            .map(|h| positive("solver.first_step", h))
+            .transpose()?,
+        h_max: s
+            .max_step
+            .map(|h| positive("solver.max_step", h))
+            .transpose()?
+            .unwrap_or(f64::INFINITY),
+        max_steps: s.max_steps,
+        record_steps: true,
+        // No state of a petal has a derivative that depends on t alone,
+        // so the Fehlberg pairs' blind estimate cannot bite (model.md §3.6, §7.3.3).
+        blind_guard: BlindGuard::Off,
+        ..Options::default()
+    };
+    Ok(SolverSection {
+        tableau,
+        options,
+        output_interval,
+        end_time,
+    })
 }
 
 /// The original code's scoop: one cone from the inner end of the first
@@ -442,10 +381,9 @@ fn asymmetric_inputs(
         return Ok(None);
     }
     let required = |field: &str, v: Option<f64>| -> Result<f64, SimError> {
-        let v = v.ok_or_else(|| {
-            SimError::Spec(format!(
-                "{field} is missing: expected it for simulation.discard = \"asymmetric\""
-            ))
+        let v = v.ok_or_else(|| SimError::MissingField {
+            field: field.to_string(),
+            expected: "a value for simulation.discard = \"asymmetric\"".to_string(),
         })?;
         positive(field, v)
     };
@@ -456,8 +394,14 @@ fn asymmetric_inputs(
     if !station.is_finite() {
         return Err(bad("projectile.petal_station", station, "a finite length"));
     }
-    let mass_properties = MassProperties::new(mass, axial, transverse, transverse, 0.0)
-        .map_err(|e| SimError::Spec(format!("projectile.rod_*: {e}")))?;
+    let mass_properties =
+        MassProperties::new(mass, axial, transverse, transverse, 0.0).map_err(|e| {
+            bad(
+                "projectile.rod_axial_inertia",
+                axial,
+                &format!("a rigid body: {e}"),
+            )
+        })?;
     let per_petal = |field: &str, v: &Option<Vec<f64>>, default: f64| {
         let v = v.clone().unwrap_or_else(|| vec![default; count]);
         if v.len() != count {

@@ -2,9 +2,14 @@
 //! model choices, deserialised from JSON (docs/case.md describes the case file
 //! these come from).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
+use super::SimError;
 use crate::geometry::PetalSpec;
+use crate::models::{
+    check_names, Attitude, Controller, DetachedScoop, Discard, Interaction, ModelSet, Newtonian,
+    Pivot, Preset, Propagate, Pulse, ScoopGeometry, SideFaces, UndersideChoking,
+};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -15,7 +20,9 @@ pub struct ProblemSpec {
     pub petal: PetalSpec,
     pub initial: InitialSpec,
     pub solver: SolverSpec,
+    #[serde(default)]
     pub models: ModelSpec,
+    #[serde(default)]
     pub simulation: SimulationSpec,
 }
 
@@ -72,9 +79,15 @@ pub struct InitialSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
-    pub method: String,
-    pub controller: String,
-    pub propagate: String,
+    /// A built-in table's name or a table file; unset, the preset's.
+    #[serde(default)]
+    pub method: Option<String>,
+    /// Unset, the preset's.
+    #[serde(default)]
+    pub controller: Option<Controller>,
+    /// Unset, the lower-order solution (model.md §3.2).
+    #[serde(default)]
+    pub propagate: Option<Propagate>,
     pub rtol: f64,
     pub atol: f64,
     pub first_step: Option<f64>,
@@ -84,51 +97,95 @@ pub struct SolverSpec {
     pub max_steps: usize,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// The preset and the choices written over it; every unset choice is the
+/// preset's (model.md §7.1), so changing the preset changes them.
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
-    /// "segments" (modified code) or "single_cone" (original code).
-    pub scoop_geometry: String,
-    /// Detached-shock scoop pressure: "linear" (modified) or "parabolic" (original).
-    pub detached_scoop: String,
-    /// "modified" or "straight" Newtonian.
-    pub newtonian: String,
-    /// Side faces in free flight: "actual" (modified) or "cylinder" (original).
-    pub side_faces: String,
-    /// Underside pressure pulse: "zukoski" or "none".
-    pub pulse: String,
-    pub pulse_factor: f64,
-    pub underside_factor: f64,
-    /// Underside channel choking: "never" (the paper's supersonic underside,
-    /// default) or "exit_narrower" (1-D judgement, model.md §6.3.4).
-    #[serde(default = "default_choking")]
-    pub underside_choking: String,
-    /// "quaternion" or "euler313".
-    pub attitude: String,
-    /// Interaction-region pressures: "paper" (the code's model, default) or
-    /// "analytic" (paper §4's constant P0 and P2, model.md §10.1).
-    #[serde(default = "default_interaction")]
-    pub interaction: String,
-    /// Where the petal rests on the rod: "aft_end" (the only choice so far).
-    #[serde(default = "default_pivot")]
-    pub pivot: String,
+    #[serde(default)]
+    pub preset: Preset,
+    pub scoop_geometry: Option<ScoopGeometry>,
+    pub detached_scoop: Option<DetachedScoop>,
+    pub newtonian: Option<Newtonian>,
+    pub side_faces: Option<SideFaces>,
+    pub pulse: Option<Pulse>,
+    pub pulse_factor: Option<f64>,
+    pub underside_factor: Option<f64>,
+    pub underside_choking: Option<UndersideChoking>,
+    pub interaction: Option<Interaction>,
+    pub pivot: Option<Pivot>,
+    /// Unset, it follows the discard ([`Attitude::for_discard`]).
+    pub attitude: Option<Attitude>,
 }
 
-fn default_choking() -> String {
-    "never".to_string()
+impl ModelSpec {
+    /// The preset's model set with the explicit choices over it.
+    pub fn resolve(&self) -> ModelSet {
+        let p = self.preset.models();
+        ModelSet {
+            scoop_geometry: self.scoop_geometry.unwrap_or(p.scoop_geometry),
+            detached_scoop: self.detached_scoop.unwrap_or(p.detached_scoop),
+            newtonian: self.newtonian.unwrap_or(p.newtonian),
+            side_faces: self.side_faces.unwrap_or(p.side_faces),
+            pulse: self.pulse.unwrap_or(p.pulse),
+            pulse_factor: self.pulse_factor.unwrap_or(p.pulse_factor),
+            underside_factor: self.underside_factor.unwrap_or(p.underside_factor),
+            underside_choking: self.underside_choking.unwrap_or(p.underside_choking),
+            interaction: self.interaction.unwrap_or(p.interaction),
+            pivot: self.pivot.unwrap_or(p.pivot),
+        }
+    }
 }
 
-fn default_interaction() -> String {
-    "paper".to_string()
-}
-
-fn default_pivot() -> String {
-    "aft_end".to_string()
-}
-
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
-    /// "symmetric" or "asymmetric".
-    pub discard: String,
+    #[serde(default)]
+    pub discard: Discard,
+}
+
+/// The choices a run uses, every one resolved: reported with its results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunChoices {
+    pub preset: Preset,
+    pub models: ModelSet,
+    pub attitude: Attitude,
+    pub method: String,
+    pub controller: Controller,
+    pub propagate: Propagate,
+    pub discard: Discard,
+}
+
+impl ProblemSpec {
+    /// Parse the case layer's JSON; a wrong choice name is refused by field.
+    pub fn from_json(text: &str) -> Result<Self, SimError> {
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| SimError::Json(e.to_string()))?;
+        check_names(&value)?;
+        serde_json::from_value(value).map_err(|e| SimError::Json(e.to_string()))
+    }
+
+    /// Every choice this problem runs with: the preset expanded under the
+    /// explicit choices, the attitude following the discard when unset.
+    pub fn choices(&self) -> RunChoices {
+        let preset = self.models.preset;
+        let solver = preset.solver();
+        let discard = self.simulation.discard;
+        RunChoices {
+            preset,
+            models: self.models.resolve(),
+            attitude: self
+                .models
+                .attitude
+                .unwrap_or(Attitude::for_discard(discard)),
+            method: self
+                .solver
+                .method
+                .clone()
+                .unwrap_or_else(|| solver.method.to_string()),
+            controller: self.solver.controller.unwrap_or(solver.controller),
+            propagate: self.solver.propagate.unwrap_or_default(),
+            discard,
+        }
+    }
 }

@@ -13,7 +13,8 @@ const TORR: f64 = 101_325.0 / 760.0;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// HVP_009 with the given interaction model ("paper" or "analytic").
-pub fn hvp_009_spec(interaction: &str) -> ProblemSpec {
+/// The HVP_009 problem as the case layer's JSON.
+pub fn hvp_009_json(interaction: &str) -> serde_json::Value {
     let faces = [
         (0.0029034, 0.0065799, 0.0420632),
         (0.0011944, -0.0475498, 0.0249896),
@@ -61,7 +62,11 @@ pub fn hvp_009_spec(interaction: &str) -> ProblemSpec {
         },
         "simulation": {"discard": "symmetric"}
     });
-    serde_json::from_value(v).expect("the HVP_009 spec deserialises")
+    v
+}
+
+pub fn hvp_009_spec(interaction: &str) -> ProblemSpec {
+    serde_json::from_value(hvp_009_json(interaction)).expect("the HVP_009 spec deserialises")
 }
 
 pub fn hvp_009(interaction: &str) -> Problem {
