@@ -74,6 +74,7 @@ fn hvp_009(discard: &str, tol: f64, end_time: f64) -> ProblemSpec {
             underside_choking: "never".into(),
             attitude: "quaternion".into(),
             pivot: "aft_end".into(),
+            contact: "frictionless".into(),
             interaction: "paper".into(),
         },
         simulation: SimulationSpec {

@@ -47,3 +47,85 @@ pub fn normal_force(
     let a_c = a_cg + omega_dot.cross(c) + omega.cross(&omega.cross(c));
     -n_b.dot(&a_c) * compliance_inv
 }
+
+/// How a petal resting on the rod is held (model.md §4.4, `models.contact`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactModel {
+    /// The unilateral frictionless contact above: C may slide along the rod.
+    Frictionless,
+    /// C pinned to the rod (all three reaction components), released when
+    /// the radial reaction falls through zero (model.md §4.4.2).
+    Hinge,
+    /// Stiff penalty springs at the underside's two ends (model.md §4.4.3).
+    Springs(ContactSprings),
+}
+
+/// The spring contact's constants, one set for each of its two stations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSprings {
+    /// Radial stiffness, N/m: pushes the station out of the rod.
+    pub radial: f64,
+    /// Axial stiffness, N/m: holds the station at its rest axial station
+    /// while the station is engaged.
+    pub axial: f64,
+    /// Radial lift over which the axial spring disengages, m (≥ 0).
+    pub gap: f64,
+}
+
+impl ContactSprings {
+    /// The springs' force on the body at one station (model.md §4.4.3), in
+    /// the frame of `normal` and `axis`: `gap` is the station's distance
+    /// from the rod surface (negative inside it), `normal` the rod's outward
+    /// normal there, `axial_shift` the station's displacement along the
+    /// rod's `axis` from its rest station.
+    pub fn force(
+        &self,
+        gap: f64,
+        normal: &Vector3<f64>,
+        axial_shift: f64,
+        axis: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let radial = self.radial * (-gap).max(0.0);
+        normal * radial - axis * (self.axial * axial_shift * self.engagement(gap))
+    }
+
+    /// 1 while the station touches the rod, falling linearly to 0 as it
+    /// lifts through `gap`, so the axial force stays continuous.
+    pub fn engagement(&self, gap: f64) -> f64 {
+        if gap <= 0.0 {
+            1.0
+        } else if gap < self.gap {
+            1.0 - gap / self.gap
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The reaction R (body axes) of a pin at body point C (`contact_body` =
+/// C − cg) that gives C the acceleration `anchor_accel_body` of the rod's
+/// point it is pinned to (model.md §4.4.2). With a_cg = (F + R)/m and
+/// J ω̇ = M + c × R − ω × h, a_C = a_C(R = 0) + A R where
+/// A R = R/m + (J⁻¹(c × R)) × c; A = I/m − [c]× J⁻¹ [c]× is symmetric
+/// positive definite (a kinetic-energy form); `None` only if rounding made
+/// it otherwise.
+pub fn hinge_reaction(
+    mp: &MassProperties,
+    h_body: &Vector3<f64>,
+    force_body: &Vector3<f64>,
+    moment_body: &Vector3<f64>,
+    contact_body: &Vector3<f64>,
+    anchor_accel_body: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let c = contact_body;
+    let per_unit = |e: Vector3<f64>| e * mp.inv_mass() + inverse_inertia(mp, &c.cross(&e)).cross(c);
+    let a = nalgebra::Matrix3::from_columns(&[
+        per_unit(Vector3::x()),
+        per_unit(Vector3::y()),
+        per_unit(Vector3::z()),
+    ]);
+    let omega = mp.omega_from_h(h_body);
+    let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(h_body)));
+    let a_free = force_body * mp.inv_mass() + omega_dot.cross(c) + omega.cross(&omega.cross(c));
+    Some(a.cholesky()?.solve(&(anchor_accel_body - a_free)))
+}

@@ -11,6 +11,7 @@ pub mod rigid_body;
 pub mod state;
 
 pub use attitude::EulerAngles313;
+pub use contact::{ContactModel, ContactSprings};
 pub use error::DynamicsError;
 pub use mass::MassProperties;
 pub use pivot::{Pivot, PivotLoads, PivotState};

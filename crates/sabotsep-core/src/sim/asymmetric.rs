@@ -4,7 +4,7 @@
 //! bodies share one state vector; a terminal event of any petal changes that
 //! petal's mode and the integration restarts from the event state.
 
-use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
@@ -684,26 +684,20 @@ fn scales(p: &Problem, rod: &AsymmetricInputs) -> Vec<f64> {
 }
 
 /// The initial state: every petal at rest on the rod turning outward at its
-/// own pitch rate about its aft contact, the rod on its path.
+/// own pitch rate about its aft contact, the rod on its path, all spinning
+/// with the package (model.md §7.6.1).
 pub fn initial_state(p: &Problem, rod: &AsymmetricInputs) -> Result<Vec<f64>, String> {
     let g = &p.geometry;
-    let mp = g.mass_properties;
     let m = p.attitude.state_len();
     let mut y = vec![0.0; g.count * m + 13];
-    let c = p.pivot - g.cg;
     for (k, &rate) in rod.pitch_rates.iter().enumerate() {
-        let omega = Vector3::new(-rate, 0.0, 0.0);
-        let state = BodyState {
-            position: g.cg,
-            velocity: -omega.cross(&c),
-            attitude: UnitQuaternion::identity(),
-            h_body: mp.tensor() * omega,
-        };
-        state
+        petal::rest_motion(p, rate)
             .pack(p.attitude, &mut y[k * m..(k + 1) * m])
             .map_err(|e| e.to_string())?;
     }
     y[g.count * m + 6] = 1.0;
+    // The rod spins with the package about its axis, body x (model.md §7.6.1).
+    y[g.count * m + 10] = rod.rod.mass_properties.ixx * p.spin;
     Ok(y)
 }
 

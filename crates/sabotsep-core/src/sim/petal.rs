@@ -1,7 +1,7 @@
 //! One petal's loads from its rigid-body state (model.md §7.2): where it is
 //! relative to the rod, the wind it sees, and both regimes' loads.
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 use super::problem::Problem;
 use super::trajectory::Regime;
@@ -25,6 +25,30 @@ impl PetalLoads {
     /// through zero (model.md §7.4).
     pub fn switch_margin(&self) -> f64 {
         self.interaction_cg.force.y - self.newtonian_cg.force.y
+    }
+}
+
+/// A petal at rest on the rod in its rest frame (O on the axis at station 0,
+/// body axes = rest axes), turning outward at `pitch_rate` about its aft
+/// contact C while the whole package spins at `problem.spin` about the rod
+/// axis: ω = (−pitch_rate, 0, Ω) and v_cg = ω_pitch × (cg − C) + Ω ẑ × cg,
+/// so C moves with the spinning rod (model.md §7.3.1).
+pub fn rest_motion(problem: &Problem, pitch_rate: f64) -> BodyState {
+    let g = &problem.geometry;
+    let pitch = Vector3::new(-pitch_rate, 0.0, 0.0);
+    let c = problem.pivot - g.cg;
+    let mut velocity = -pitch.cross(&c);
+    let mut omega = pitch;
+    if problem.spin != 0.0 {
+        let spin = Vector3::new(0.0, 0.0, problem.spin);
+        velocity += spin.cross(&g.cg);
+        omega += spin;
+    }
+    BodyState {
+        position: g.cg,
+        velocity,
+        attitude: UnitQuaternion::identity(),
+        h_body: g.mass_properties.tensor() * omega,
     }
 }
 

@@ -12,7 +12,7 @@ use crate::aero::newtonian::NewtonianModel;
 use crate::aero::underside::{ChokingJudgement, PlateauCorrelation, UndersideModel};
 use crate::aero::AeroError;
 use crate::dynamics::state::AttitudeForm;
-use crate::dynamics::MassProperties;
+use crate::dynamics::{ContactModel, ContactSprings, MassProperties};
 use crate::geometry::{ConicalStrip, GeometryError, PetalGeometry};
 use crate::integrate::{
     self, Atol, BlindGuard, Controller, Options, Propagate, Tableau, TableauError,
@@ -88,6 +88,10 @@ pub struct Problem {
     pub interaction_surfaces: InteractionSurfaces,
     /// Aft contact about which the petal pivots while on the rod, about O.
     pub pivot: Vector3<f64>,
+    /// How the petal is held while on the rod (model.md §4.4).
+    pub contact: ContactModel,
+    /// Spin of the whole package about the rod axis at t = 0, rad/s (model.md §7.3.1).
+    pub spin: f64,
     pub attitude: AttitudeForm,
     pub tableau: Tableau,
     pub options: Options,
@@ -300,6 +304,8 @@ impl Problem {
             ));
         }
         let asymmetric = asymmetric_inputs(spec, discard, geometry.count)?;
+        let contact = contact_model(&m.contact, discard)?;
+        let spin = initial_spin(spec.initial.spin, attitude)?;
 
         let s = &spec.solver;
         // A built-in table by name, or a user's table file (model.md §3.2).
@@ -363,6 +369,7 @@ impl Problem {
             ("underside_choking", &m.underside_choking),
             ("attitude", &m.attitude),
             ("pivot", &m.pivot),
+            ("contact", &m.contact),
             ("method", &s.method),
             ("controller", &s.controller),
             ("propagate", &s.propagate),
@@ -388,6 +395,8 @@ impl Problem {
             newtonian,
             free_surfaces,
             pivot,
+            contact,
+            spin,
             attitude,
             tableau,
             options,
@@ -400,6 +409,57 @@ impl Problem {
             model_names,
         })
     }
+}
+
+/// lbf/ft and ft in SI (the deck's units, model.md §1.1).
+const LBF_PER_FT: f64 = 4.4482216152605 / 0.3048;
+const FT: f64 = 0.3048;
+
+/// `models.contact` (model.md §4.4). The springs carry the deck's constants
+/// (paper Table 1, lines 9–11: four stiffnesses of 1.0E+07 lbf/ft, gaps of
+/// 1.0E-04 ft; an inference, model.md §4.4.3). Asymmetric discard has the
+/// frictionless contact only so far.
+fn contact_model(name: &str, discard: Discard) -> Result<ContactModel, SimError> {
+    let contact = match name {
+        "frictionless" => ContactModel::Frictionless,
+        "hinge" => ContactModel::Hinge,
+        "springs" => ContactModel::Springs(ContactSprings {
+            radial: 1.0e7 * LBF_PER_FT,
+            axial: 1.0e7 * LBF_PER_FT,
+            gap: 1.0e-4 * FT,
+        }),
+        other => {
+            return Err(bad(
+                "models.contact",
+                other,
+                "\"frictionless\", \"hinge\" or \"springs\"",
+            ))
+        }
+    };
+    if discard == Discard::Asymmetric && contact != ContactModel::Frictionless {
+        return Err(bad(
+            "models.contact",
+            name,
+            "\"frictionless\" for simulation.discard = \"asymmetric\"",
+        ));
+    }
+    Ok(contact)
+}
+
+/// `initial.spin`: a spinning petal leaves its plane of symmetry, which the
+/// planar form cannot carry (model.md §4.5, §7.3.1).
+fn initial_spin(spin: f64, attitude: AttitudeForm) -> Result<f64, SimError> {
+    if !spin.is_finite() {
+        return Err(bad("initial.spin", spin, "a finite rate"));
+    }
+    if spin != 0.0 && attitude == AttitudeForm::Planar {
+        return Err(bad(
+            "models.attitude",
+            "planar",
+            &format!("\"quaternion\" or \"euler313\" for initial.spin = {spin} rad/s (≠ 0)"),
+        ));
+    }
+    Ok(spin)
 }
 
 /// The original code's scoop: one cone from the inner end of the first

@@ -112,6 +112,10 @@ pub struct ModelSpec {
     /// Where the petal rests on the rod: "aft_end" (the only choice so far).
     #[serde(default = "default_pivot")]
     pub pivot: String,
+    /// How the petal is held on the rod: "frictionless" (default), "hinge"
+    /// or "springs" (model.md §4.4).
+    #[serde(default = "default_contact")]
+    pub contact: String,
 }
 
 fn default_choking() -> String {
@@ -124,6 +128,10 @@ fn default_interaction() -> String {
 
 fn default_pivot() -> String {
     "aft_end".to_string()
+}
+
+fn default_contact() -> String {
+    "frictionless".to_string()
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -3,12 +3,13 @@
 //! phases, each integrated until a terminal event changes the model:
 //! contact (pivoting on the rod) → interaction (free body) → free flight.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 use super::petal;
 use super::problem::Problem;
 use super::trajectory::{EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
+use crate::dynamics::contact::{hinge_reaction, ContactModel};
 use crate::dynamics::planar::PlanarBody;
 use crate::dynamics::rigid_body::{derivative_of_checked, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState, Placement};
@@ -36,6 +37,11 @@ const FREE_FLIGHT: EventSpec = EventSpec {
     direction: Direction::Falling,
     terminal: true,
 };
+const HINGE_RELEASED: EventSpec = EventSpec {
+    name: "hinge_released",
+    direction: Direction::Falling,
+    terminal: true,
+};
 const PRESSED: EventSpec = EventSpec {
     name: "pressed_onto_rod",
     direction: Direction::Falling,
@@ -48,18 +54,60 @@ const ROD_CONTACT: EventSpec = EventSpec {
 };
 
 /// The event list of a phase: the free-flight switch only while the petal is
-/// still in the interaction region (it latches).
-fn phase_events(regime: Regime, on_rod: bool) -> Vec<EventSpec> {
+/// still in the interaction region (it latches). The springs hold the front
+/// end too, so only the exact contacts can be pressed onto the rod.
+fn phase_events(regime: Regime, contact: Option<ContactModel>) -> Vec<EventSpec> {
     let mut v = Vec::with_capacity(3);
     if regime == Regime::Interaction {
         v.push(FREE_FLIGHT);
     }
-    if on_rod {
-        v.extend([LIFT_OFF, PRESSED]);
-    } else {
-        v.push(ROD_CONTACT);
+    match contact {
+        Some(ContactModel::Frictionless) => v.extend([LIFT_OFF, PRESSED]),
+        Some(ContactModel::Hinge) => v.extend([HINGE_RELEASED, PRESSED]),
+        Some(ContactModel::Springs(_)) => v.push(LIFT_OFF),
+        None => v.push(ROD_CONTACT),
     }
     v
+}
+
+/// What holds the petal once `contact` has let go: a released hinge leaves
+/// it on the rod's surface, the frictionless contact (model.md §4.4.2).
+fn next_hold(contact: ContactModel) -> Option<ContactModel> {
+    match contact {
+        ContactModel::Hinge => Some(ContactModel::Frictionless),
+        _ => None,
+    }
+}
+
+/// The hold at (t, y) starting from `contact`: each hold whose function is
+/// already ≤ 0 lets go at once, recorded as its event.
+fn settle_hold(
+    p: &Problem,
+    regime: Regime,
+    mut contact: Option<ContactModel>,
+    t: f64,
+    y: &[f64],
+    events: &mut Vec<EventRecord>,
+) -> Result<Option<ContactModel>, String> {
+    while let Some(c) = contact {
+        let hold = FreePhase::held(p, regime, contact)
+            .applied(y)
+            .map_err(|e| e.message)?
+            .2;
+        if hold > 0.0 {
+            break;
+        }
+        let name = match c {
+            ContactModel::Hinge => HINGE_RELEASED.name,
+            _ => LIFT_OFF.name,
+        };
+        events.push(EventRecord {
+            name: name.into(),
+            t,
+        });
+        contact = next_hold(c);
+    }
+    Ok(contact)
 }
 
 // ------------------------------------------------------------------ free body
@@ -69,17 +117,23 @@ fn phase_events(regime: Regime, on_rod: bool) -> Vec<EventSpec> {
 pub struct FreePhase<'a> {
     p: &'a Problem,
     regime: Regime,
-    on_rod: bool,
+    /// What holds the petal on the rod; `None` off it.
+    contact: Option<ContactModel>,
     specs: Vec<EventSpec>,
 }
 
 impl<'a> FreePhase<'a> {
+    /// The petal on the rod (held by the problem's contact) or off it.
     pub fn new(p: &'a Problem, regime: Regime, on_rod: bool) -> Self {
+        Self::held(p, regime, on_rod.then_some(p.contact))
+    }
+
+    fn held(p: &'a Problem, regime: Regime, contact: Option<ContactModel>) -> Self {
         Self {
             p,
             regime,
-            on_rod,
-            specs: phase_events(regime, on_rod),
+            contact,
+            specs: phase_events(regime, contact),
         }
     }
 
@@ -87,15 +141,14 @@ impl<'a> FreePhase<'a> {
     /// what an outside integrator (SciPy, for the benchmark) is handed.
     pub fn without_events(p: &'a Problem, regime: Regime, on_rod: bool) -> Self {
         Self {
-            p,
-            regime,
-            on_rod,
             specs: Vec::new(),
+            ..Self::new(p, regime, on_rod)
         }
     }
 
-    /// The aerodynamic load and, on the rod, the contact's normal force
-    /// (model.md §4.4): force in the rest frame, moment about the cg (body).
+    /// The aerodynamic load and, on the rod, the contact's (model.md §4.4):
+    /// force in the rest frame, moment about the cg (body), and the hold
+    /// function whose fall through zero is the lift-off (NaN off the rod).
     fn applied(&self, y: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
         match self.p.attitude {
             AttitudeForm::Planar => self.applied_to(&PlanarBody::from_state(y).map_err(rhs_err)?),
@@ -110,17 +163,57 @@ impl<'a> FreePhase<'a> {
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
         let load = petal::acting(self.p, self.regime, body).map_err(rhs_err)?;
         let force = body.to_inertial(&load.force);
-        if !self.on_rod {
+        let Some(contact) = self.contact else {
             return Ok((force, load.moment, f64::NAN));
-        }
-        let (c, n) = contact_geometry(self.p, body);
-        let n_body = body.to_body(&n);
+        };
         let mp = &self.p.geometry.mass_properties;
-        let normal = body.contact_normal_force(mp, &load.force, &load.moment, &c, &n_body);
-        // The rod pushes only: a pulling contact has released.
-        let push = normal.max(0.0);
-        let moment = load.moment + push * c.cross(&n_body);
-        Ok((force + push * n, moment, normal))
+        match contact {
+            ContactModel::Frictionless => {
+                let (c, n) = contact_geometry(self.p, body);
+                let n_body = body.to_body(&n);
+                let normal = body.contact_normal_force(mp, &load.force, &load.moment, &c, &n_body);
+                // The rod pushes only: a pulling contact has released.
+                let push = normal.max(0.0);
+                let moment = load.moment + push * c.cross(&n_body);
+                Ok((force + push * n, moment, normal))
+            }
+            ContactModel::Hinge => {
+                let (c, n) = contact_geometry(self.p, body);
+                // The pin turns with the rod: its centripetal acceleration.
+                let at = body.position() + body.to_inertial(&c);
+                let spin2 = self.p.spin * self.p.spin;
+                let anchor = body.to_body(&Vector3::new(-spin2 * at.x, -spin2 * at.y, 0.0));
+                let reaction =
+                    hinge_reaction(mp, &body.h_body(), &load.force, &load.moment, &c, &anchor)
+                        .ok_or_else(|| {
+                            RhsError::new("the hinge's equations are singular".to_string())
+                        })?;
+                let reaction_n = body.to_inertial(&reaction);
+                let moment = load.moment + c.cross(&reaction);
+                Ok((force + reaction_n, moment, reaction_n.dot(&n)))
+            }
+            ContactModel::Springs(springs) => {
+                let (mut force, mut moment) = (force, load.moment);
+                let mut lowest = f64::INFINITY;
+                for station in spring_stations(self.p) {
+                    let c = station - self.p.geometry.cg;
+                    let at = body.position() + body.to_inertial(&c);
+                    let gap = petal::radius_of(&at) - self.p.rod_radius;
+                    // At rest the body point `station` (about O) sits at `station`.
+                    let f = springs.force(
+                        gap,
+                        &petal::rod_normal_at(&at),
+                        at.z - station.z,
+                        &Vector3::z(),
+                    );
+                    force += f;
+                    moment += c.cross(&body.to_body(&f));
+                    lowest = lowest.min(gap);
+                }
+                // Held until both stations have lifted clear of the springs.
+                Ok((force, moment, springs.gap + START_SLACK - lowest))
+            }
+        }
     }
 
     fn body(&self, y: &[f64]) -> Result<BodyState, RhsError> {
@@ -169,7 +262,7 @@ impl OdeSystem for FreePhase<'_> {
         } else {
             f64::NAN
         };
-        let normal = if self.on_rod {
+        let normal = if self.contact.is_some() {
             self.applied(y).map_or(f64::NAN, |a| a.2)
         } else {
             f64::NAN
@@ -177,7 +270,7 @@ impl OdeSystem for FreePhase<'_> {
         for (gi, spec) in g.iter_mut().zip(&self.specs) {
             *gi = match spec.name {
                 "free_flight" => margin,
-                "lift_off" => normal,
+                "lift_off" | "hinge_released" => normal,
                 "pressed_onto_rod" => front,
                 _ => clearance,
             };
@@ -193,6 +286,13 @@ fn contact_geometry(p: &Problem, body: &impl Placement) -> (Vector3<f64>, Vector
     let c = p.pivot - p.geometry.cg;
     let at = body.position() + body.to_inertial(&c);
     (c, petal::rod_normal_at(&at))
+}
+
+/// The spring contact's stations, about O: the underside's two ends, where
+/// it rests on the rod (model.md §4.4.3).
+fn spring_stations(p: &Problem) -> [Vector3<f64>; 2] {
+    let u = &p.geometry.underside;
+    [Vector3::new(0.0, u.r, u.z0), Vector3::new(0.0, u.r, u.z1)]
 }
 
 /// Collects samples, steps and events across phases.
@@ -365,19 +465,10 @@ fn integrate_phase<S: OdeSystem>(
     })
 }
 
-/// The petal at rest on the rod: O on the axis at station 0, body axes =
-/// rest axes, turning outward at the initial pitch rate about the aft
-/// contact (model.md §7.3).
+/// The petal at rest on the rod at the initial pitch rate and spin
+/// (model.md §7.3.1).
 pub fn rest_state(p: &Problem) -> BodyState {
-    let g = &p.geometry;
-    let omega = Vector3::new(-p.initial_pitch_rate, 0.0, 0.0);
-    let c = p.pivot - g.cg;
-    BodyState {
-        position: g.cg,
-        velocity: -omega.cross(&c),
-        attitude: UnitQuaternion::identity(),
-        h_body: g.mass_properties.tensor() * omega,
-    }
+    petal::rest_motion(p, p.initial_pitch_rate)
 }
 
 fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
@@ -392,18 +483,8 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
     state
         .pack(p.attitude, &mut y)
         .map_err(|e| format!("at t = 0: {e}"))?;
-    let mut on_rod = true;
-    let normal0 = FreePhase::new(p, regime, true)
-        .applied(&y)
-        .map_err(|e| e.message)?
-        .2;
-    if normal0 <= 0.0 {
-        on_rod = false;
-        rec.log.events.push(EventRecord {
-            name: "lift_off".into(),
-            t: 0.0,
-        });
-    }
+    let mut contact = settle_hold(p, regime, Some(p.contact), 0.0, &y, &mut rec.log.events)?;
+    let mut on_rod = contact.is_some();
     rec.sample(0.0, state, regime, on_rod)?;
 
     let mut t = 0.0;
@@ -413,7 +494,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
             .pack(p.attitude, &mut y)
             .map_err(|e| format!("at t = {t:.6e} s: {e}"))?;
         renormalise(p.attitude, &mut y).map_err(|e| e.to_string())?;
-        let mut sys = FreePhase::new(p, regime, on_rod);
+        let mut sys = FreePhase::held(p, regime, contact);
         let end = integrate_phase(rec, &mut sys, t, &y, &scale, (regime, on_rod), |s, y| {
             s.body(y).map_err(|e| e.message)
         })?;
@@ -429,7 +510,11 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
                         rec.sample(t, state, regime, on_rod)?;
                         regime = Regime::FreeFlight;
                     }
-                    "lift_off" => on_rod = false,
+                    "lift_off" | "hinge_released" => {
+                        let next = contact.and_then(next_hold);
+                        contact = settle_hold(p, regime, next, t, &ye, &mut rec.log.events)?;
+                        on_rod = contact.is_some();
+                    }
                     "pressed_onto_rod" => {
                         return Err(format!(
                             "at t = {t:.6e} s the petal's front turned onto the rod"
