@@ -274,6 +274,23 @@ def test_attitude_follows_the_discard_and_planar_needs_symmetric():
     assert "asymmetric discard does not" in errors["models.attitude"]
 
 
+def test_a_spinning_case_defaults_to_the_quaternion_form():
+    # The planar form cannot carry a spin (model.md §7.3.1).
+    spinning = quiet_load("hvp_009").with_overrides({"petal.spin": "300 rad/s"})
+    core = spinning.resolved().core_dict()
+    assert core["models"]["attitude"] == "quaternion"
+    assert core["initial"]["spin"] == pytest.approx(300.0)
+
+
+def test_the_contact_model_reaches_the_core():
+    case = quiet_load("hvp_009")
+    assert case.resolved().core_dict()["models"]["contact"] == "frictionless"
+    hinged = case.with_overrides({"models.contact": "hinge"}).resolved()
+    assert hinged.core_dict()["models"]["contact"] == "hinge"
+    errors = rejected(lambda d: d["models"].update(contact="glue"))
+    assert "frictionless" in errors["models.contact"] and "glue" in errors["models.contact"]
+
+
 def test_unknown_model_choice():
     errors = rejected(lambda d: d["models"].update(newtonian="bent"))
     assert errors == {"models.newtonian": "expected 'modified' or 'straight', got 'bent'"}

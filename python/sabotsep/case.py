@@ -421,6 +421,7 @@ SideFaceModel = Literal["actual", "cylinder"]
 Pulse = Literal["zukoski", "none"]
 Attitude = Literal["planar", "quaternion", "euler313"]
 Interaction = Literal["paper", "analytic"]
+Contact = Literal["frictionless", "hinge", "springs"]
 
 
 class Models(_Section):
@@ -435,6 +436,8 @@ class Models(_Section):
     attitude: Attitude | None = None
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)
     interaction: Interaction = "paper"
+    # how the petal is held on the rod (model.md §4.4)
+    contact: Contact = "frictionless"
 
 
 class Simulation(_Section):
@@ -475,12 +478,13 @@ PRESETS: dict[str, dict[str, dict[str, Any]]] = {
 # -------------------------------------------------------------------------- case
 
 
-def default_attitude(discard: str) -> str:
-    """Symmetric discard keeps the petal in its plane of symmetry, so its 7
-    planar states are exact (model.md §4.5); asymmetric discard needs all six
-    degrees of freedom, carried as a quaternion (the 3-1-3 angles are
-    singular at θ = 0, where every petal starts)."""
-    return "planar" if discard == "symmetric" else "quaternion"
+def default_attitude(discard: str, spin: float) -> str:
+    """Symmetric discard without spin keeps the petal in its plane of
+    symmetry, so its 7 planar states are exact (model.md §4.5); asymmetric
+    discard or a spin (rad/s) needs all six degrees of freedom, carried as a
+    quaternion (the 3-1-3 angles are singular at θ = 0, where every petal
+    starts)."""
+    return "planar" if discard == "symmetric" and spin == 0.0 else "quaternion"
 
 
 class Case(_Section):
@@ -692,11 +696,15 @@ class Case(_Section):
                     "pulse",
                     "pulse_factor",
                     "underside_factor",
+                    "contact",
                 )
             }
             # unset, the attitude form follows the discard (it stays unset when
             # resolved, so a resolved case can still change its discard)
-            | {"attitude": models.attitude or default_attitude(case.simulation.discard)}
+            | {
+                "attitude": models.attitude
+                or default_attitude(case.simulation.discard, to_si(petal.spin, "angular velocity"))
+            }
             # the core's default is "paper"; sent only when another is chosen
             | ({} if models.interaction == "paper" else {"interaction": models.interaction}),
             "simulation": {"discard": case.simulation.discard},
