@@ -281,6 +281,12 @@ def test_a_spinning_case_defaults_to_the_quaternion_form():
     assert core["models"]["attitude"] == "quaternion"
     assert core["initial"]["spin"] == pytest.approx(300.0)
 
+    def planar_spinning(d):
+        d["petal"]["spin"] = "300 rad/s"
+        d["models"]["attitude"] = "planar"
+
+    assert "spinning" in rejected(planar_spinning)["models.attitude"]
+
 
 def test_the_contact_model_reaches_the_core():
     case = quiet_load("hvp_009")
@@ -289,6 +295,12 @@ def test_the_contact_model_reaches_the_core():
     assert hinged.core_dict()["models"]["contact"] == "hinge"
     errors = rejected(lambda d: d["models"].update(contact="glue"))
     assert "frictionless" in errors["models.contact"] and "glue" in errors["models.contact"]
+
+    def hinged_asymmetric(d):
+        d["simulation"]["discard"] = "asymmetric"
+        d["models"]["contact"] = "hinge"
+
+    assert "symmetric discard only" in rejected(hinged_asymmetric)["models.contact"]
 
 
 def test_unknown_model_choice():

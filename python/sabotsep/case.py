@@ -521,6 +521,19 @@ class Case(_Section):
                 "'planar' holds a petal in its plane of symmetry, which asymmetric discard "
                 "does not: expected 'quaternion' or 'euler313'",
             )
+        if self.models.attitude == "planar" and to_si(self.petal.spin, "angular velocity") != 0:
+            raise FieldError(
+                ("models", "attitude"),
+                "'planar' holds a petal in its plane of symmetry, which a spinning one "
+                f"(petal.spin = {display_quantity(self.petal.spin)}) leaves: expected "
+                "'quaternion' or 'euler313' (model.md §7.3.1)",
+            )
+        if self.simulation.discard == "asymmetric" and self.models.contact != "frictionless":
+            raise FieldError(
+                ("models", "contact"),
+                f"'{self.models.contact}' is built for symmetric discard only: expected "
+                "'frictionless' for simulation.discard = 'asymmetric' (model.md §7.6.1)",
+            )
         n = self.petal.petal_count()
         for name in ("release_delay", "pitch_rates"):
             values = getattr(self.initial, name)
