@@ -455,6 +455,8 @@ class Models(_Section):
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)
     interaction: _choice("models.interaction") | None = None
     pivot: _choice("models.pivot") | None = None
+    # how the petal is held on the rod (model.md §4.4)
+    contact: _choice("models.contact") | None = None
 
 
 class Simulation(_Section):

@@ -124,6 +124,18 @@ choice! {
 }
 
 choice! {
+    /// How the petal is held on the rod before it lifts off (model.md §4.4).
+    Contact = "models.contact" {
+        /// Unilateral, frictionless: the petal may slide along the rod.
+        Frictionless = "frictionless",
+        /// Pinned at the aft contact until its radial reaction falls through zero.
+        Hinge = "hinge",
+        /// Stiff penalty springs with the deck's stiffnesses and gaps.
+        Springs = "springs",
+    }
+}
+
+choice! {
     /// Step-size controller (model.md §3.4).
     Controller = "solver.controller" { Standard = "standard", Pi = "pi", Halving = "halving" }
 }
@@ -156,6 +168,7 @@ pub fn all_choices() -> Vec<(&'static str, Vec<&'static str>)> {
         entry::<Attitude>(),
         entry::<Interaction>(),
         entry::<Pivot>(),
+        entry::<Contact>(),
         entry::<Controller>(),
         entry::<Propagate>(),
         entry::<Discard>(),
@@ -204,14 +217,15 @@ impl Default for Discard {
 }
 
 impl Attitude {
-    /// Symmetric discard keeps a petal in its plane of symmetry, so the 7
-    /// planar states are exact (model.md §4.5); asymmetric discard needs six
-    /// degrees of freedom, carried as a quaternion (the 3-1-3 angles are
-    /// singular where every petal starts).
-    pub fn for_discard(discard: Discard) -> Self {
+    /// Symmetric discard keeps a non-spinning petal in its plane of symmetry,
+    /// so the 7 planar states are exact (model.md §4.5); asymmetric discard or
+    /// a spinning package needs six degrees of freedom, carried as a
+    /// quaternion (the 3-1-3 angles are singular where every petal starts;
+    /// model.md §7.3.1).
+    pub fn default_for(discard: Discard, spin: f64) -> Self {
         match discard {
-            Discard::Symmetric => Attitude::Planar,
-            Discard::Asymmetric => Attitude::Quaternion,
+            Discard::Symmetric if spin == 0.0 => Attitude::Planar,
+            _ => Attitude::Quaternion,
         }
     }
 }
@@ -231,6 +245,7 @@ pub struct ModelSet {
     pub underside_choking: UndersideChoking,
     pub interaction: Interaction,
     pub pivot: Pivot,
+    pub contact: Contact,
 }
 
 /// The integrator a preset names: a built-in table and its controller.
@@ -254,6 +269,7 @@ impl Preset {
             underside_choking: UndersideChoking::Never,
             interaction: Interaction::Paper,
             pivot: Pivot::AftEnd,
+            contact: Contact::Frictionless,
         };
         match self {
             Preset::Modified => shared,

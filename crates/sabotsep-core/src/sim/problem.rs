@@ -13,7 +13,7 @@ use crate::aero::newtonian::NewtonianModel;
 use crate::aero::underside::{ChokingJudgement, PlateauCorrelation, UndersideModel};
 use crate::aero::AeroError;
 use crate::dynamics::state::AttitudeForm;
-use crate::dynamics::MassProperties;
+use crate::dynamics::{ContactModel, ContactSprings, MassProperties};
 use crate::geometry::{ConicalStrip, PetalGeometry};
 use crate::integrate::{self, Atol, BlindGuard, Options, Tableau};
 pub use crate::models::Discard;
@@ -69,6 +69,14 @@ pub struct Problem {
     pub interaction_surfaces: InteractionSurfaces,
     /// Aft contact about which the petal pivots while on the rod, about O.
     pub pivot: Vector3<f64>,
+    /// How the petal is held while on the rod (model.md §4.4).
+    pub contact: ContactModel,
+    /// Spin of the whole package about the rod axis at t = 0, rad/s (model.md §7.3.1).
+    pub spin: f64,
+    /// How the petal is held while on the rod (model.md §4.4).
+    pub contact: ContactModel,
+    /// Spin of the whole package about the rod axis at t = 0, rad/s (model.md §7.3.1).
+    pub spin: f64,
     pub attitude: AttitudeForm,
     pub tableau: Tableau,
     pub options: Options,
@@ -117,6 +125,8 @@ impl Problem {
         let attitude = attitude_of(&choices)?;
         let asymmetric = asymmetric_inputs(spec, choices.discard, geometry.count)?;
         let solver = solver_of(spec, &choices)?;
+        let contact = contact_model(choices.models.contact, choices.discard)?;
+        let spin = initial_spin(spec.initial.spin, attitude)?;
         if !spec.initial.pitch_rate.is_finite() {
             return Err(bad(
                 "initial.pitch_rate",
@@ -135,6 +145,8 @@ impl Problem {
             free_surfaces: models.free_surfaces,
             interaction_surfaces: models.interaction_surfaces,
             pivot: models.pivot,
+            contact,
+            spin,
             attitude,
             tableau: solver.tableau,
             options: solver.options,
@@ -339,6 +351,48 @@ fn solver_of(spec: &ProblemSpec, choices: &RunChoices) -> Result<SolverSection, 
         output_interval,
         end_time,
     })
+/// lbf/ft and ft in SI (the deck's units, model.md §1.1).
+const LBF_PER_FT: f64 = 4.4482216152605 / 0.3048;
+const FT: f64 = 0.3048;
+
+/// `models.contact` (model.md §4.4). The springs carry the deck's constants
+/// (paper Table 1, lines 9–11: four stiffnesses of 1.0E+07 lbf/ft, gaps of
+/// 1.0E-04 ft; an inference, model.md §4.4.3). Asymmetric discard has the
+/// frictionless contact only so far.
+fn contact_model(choice: models::Contact, discard: Discard) -> Result<ContactModel, SimError> {
+    let contact = match choice {
+        models::Contact::Frictionless => ContactModel::Frictionless,
+        models::Contact::Hinge => ContactModel::Hinge,
+        models::Contact::Springs => ContactModel::Springs(ContactSprings {
+            radial: 1.0e7 * LBF_PER_FT,
+            axial: 1.0e7 * LBF_PER_FT,
+            gap: 1.0e-4 * FT,
+        }),
+    };
+    if discard == Discard::Asymmetric && contact != ContactModel::Frictionless {
+        return Err(bad(
+            "models.contact",
+            format!("{:?}", models::Choice::name(choice)),
+            "\"frictionless\" for simulation.discard = \"asymmetric\"",
+        ));
+    }
+    Ok(contact)
+}
+
+/// `initial.spin`: a spinning petal leaves its plane of symmetry, which the
+/// planar form cannot carry (model.md §4.5, §7.3.1).
+fn initial_spin(spin: f64, attitude: AttitudeForm) -> Result<f64, SimError> {
+    if !spin.is_finite() {
+        return Err(bad("initial.spin", spin, "a finite rate"));
+    }
+    if spin != 0.0 && attitude == AttitudeForm::Planar {
+        return Err(bad(
+            "models.attitude",
+            "\"planar\"",
+            &format!("\"quaternion\" or \"euler313\" for initial.spin = {spin} rad/s (≠ 0)"),
+        ));
+    }
+    Ok(spin)
 }
 
 /// The original code's scoop: one cone from the inner end of the first

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::SimError;
 use crate::geometry::PetalSpec;
 use crate::models::{
+    Contact,
     check_names, Attitude, Controller, DetachedScoop, Discard, Interaction, ModelSet, Newtonian,
     Pivot, Preset, Propagate, Pulse, ScoopGeometry, SideFaces, UndersideChoking,
 };
@@ -114,7 +115,8 @@ pub struct ModelSpec {
     pub underside_choking: Option<UndersideChoking>,
     pub interaction: Option<Interaction>,
     pub pivot: Option<Pivot>,
-    /// Unset, it follows the discard ([`Attitude::for_discard`]).
+    pub contact: Option<Contact>,
+    /// Unset, it follows the discard and the spin ([`Attitude::default_for`]).
     pub attitude: Option<Attitude>,
 }
 
@@ -133,6 +135,7 @@ impl ModelSpec {
             underside_choking: self.underside_choking.unwrap_or(p.underside_choking),
             interaction: self.interaction.unwrap_or(p.interaction),
             pivot: self.pivot.unwrap_or(p.pivot),
+            contact: self.contact.unwrap_or(p.contact),
         }
     }
 }
@@ -177,7 +180,7 @@ impl ProblemSpec {
             attitude: self
                 .models
                 .attitude
-                .unwrap_or(Attitude::for_discard(discard)),
+                .unwrap_or(Attitude::default_for(discard, self.initial.spin)),
             method: self
                 .solver
                 .method
