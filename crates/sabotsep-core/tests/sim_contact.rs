@@ -5,6 +5,7 @@
 
 use sabotsep_core::dynamics::{ContactModel, ContactSprings, EulerAngles313};
 use sabotsep_core::sim::trajectory::rest_to_inertial;
+use sabotsep_core::models::{Attitude, Choice, Contact, Discard};
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
 use nalgebra::Vector3;
@@ -13,7 +14,7 @@ const HVP_009: &str = include_str!("data/hvp_009.json");
 
 fn spec(contact: &str, tol: f64, end_time: f64) -> ProblemSpec {
     let mut s: ProblemSpec = serde_json::from_str(HVP_009).expect("fixture parses");
-    s.models.contact = contact.into();
+    s.models.contact = Some(Contact::parse(contact).expect("a contact name"));
     s.solver.rtol = tol;
     s.solver.atol = tol;
     s.solver.end_time = end_time;
@@ -154,31 +155,36 @@ fn the_deck_springs_are_its_values_in_si() {
 
 #[test]
 fn contact_choices_are_refused_by_name() {
-    let mut s = spec("glue", 1e-5, 1e-3);
-    match Problem::from_spec(&s) {
-        Err(SimError::Spec(msg)) => assert!(
-            msg.contains("models.contact")
-                && msg.contains("glue")
-                && msg.contains("frictionless")
-                && msg.contains("hinge")
-                && msg.contains("springs"),
-            "{msg}"
+    let mut value: serde_json::Value = serde_json::from_str(HVP_009).expect("fixture parses");
+    value["models"]["contact"] = "glue".into();
+    match ProblemSpec::from_json(&value.to_string()) {
+        Err(SimError::InvalidField {
+            field,
+            value,
+            expected,
+        }) => assert!(
+            field == "models.contact"
+                && value.contains("glue")
+                && ["frictionless", "hinge", "springs"]
+                    .iter()
+                    .all(|n| expected.contains(n)),
+            "{field} = {value}: {expected}"
         ),
-        other => panic!("expected a spec error, got {other:?}"),
+        other => panic!("expected an invalid-field error, got {other:?}"),
     }
-    s.models.contact = "hinge".into();
-    s.models.attitude = "quaternion".into();
-    s.simulation.discard = "asymmetric".into();
+    let mut s = spec("hinge", 1e-5, 1e-3);
+    s.models.attitude = Some(Attitude::Quaternion);
+    s.simulation.discard = Discard::Asymmetric;
     s.projectile.rod_mass = Some(0.05);
     s.projectile.rod_inertia = Some(4.2e-5);
     s.projectile.rod_axial_inertia = Some(2.3e-7);
     match Problem::from_spec(&s) {
-        Err(SimError::Spec(msg)) => {
-            assert!(
-                msg.contains("models.contact") && msg.contains("asymmetric"),
-                "{msg}"
-            )
-        }
-        other => panic!("expected a spec error, got {other:?}"),
+        Err(SimError::InvalidField {
+            field, expected, ..
+        }) => assert!(
+            field == "models.contact" && expected.contains("asymmetric"),
+            "{field}: {expected}"
+        ),
+        other => panic!("expected an invalid-field error, got {other:?}"),
     }
 }

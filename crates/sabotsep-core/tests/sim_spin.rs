@@ -6,6 +6,7 @@
 
 use sabotsep_core::dynamics::EulerAngles313;
 use sabotsep_core::sim::trajectory::rest_to_inertial;
+use sabotsep_core::models::{Attitude, Discard};
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
 use nalgebra::Vector3;
@@ -22,7 +23,7 @@ fn spinning_in_vacuum() -> ProblemSpec {
     s.freestream.pressure *= 1e-30;
     s.freestream.density *= 1e-30;
     s.initial.spin = SPIN;
-    s.models.attitude = "quaternion".into();
+    s.models.attitude = Some(Attitude::Quaternion);
     s.solver.rtol = 1e-13;
     s.solver.atol = 1e-13;
     // Short steps: the rows between steps come from the dense output, whose
@@ -114,7 +115,7 @@ fn angular_momentum_about_the_axis_is_conserved() {
 #[test]
 fn the_rod_of_an_asymmetric_discard_spins_with_the_petals() {
     let mut s = spinning_in_vacuum();
-    s.simulation.discard = "asymmetric".into();
+    s.simulation.discard = Discard::Asymmetric;
     s.projectile.rod_mass = Some(0.05);
     s.projectile.rod_inertia = Some(4.2e-5);
     s.projectile.rod_axial_inertia = Some(2.3e-7);
@@ -137,26 +138,29 @@ fn the_rod_of_an_asymmetric_discard_spins_with_the_petals() {
 #[test]
 fn spin_is_refused_for_the_planar_form_by_name() {
     let mut s = spinning_in_vacuum();
-    s.models.attitude = "planar".into();
+    s.models.attitude = Some(Attitude::Planar);
     match Problem::from_spec(&s) {
-        Err(SimError::Spec(msg)) => {
-            assert!(
-                msg.contains("models.attitude") && msg.contains("initial.spin"),
-                "{msg}"
-            )
-        }
-        other => panic!("expected a spec error, got {other:?}"),
+        Err(SimError::InvalidField {
+            field, expected, ..
+        }) => assert!(
+            field == "models.attitude" && expected.contains("initial.spin"),
+            "{field}: {expected}"
+        ),
+        other => panic!("expected an invalid-field error, got {other:?}"),
     }
-    s.models.attitude = "quaternion".into();
+    s.models.attitude = Some(Attitude::Quaternion);
     s.initial.spin = f64::NAN;
-    assert!(matches!(Problem::from_spec(&s), Err(SimError::Spec(m)) if m.contains("initial.spin")));
+    assert!(matches!(
+        Problem::from_spec(&s),
+        Err(SimError::InvalidField { field, .. }) if field == "initial.spin"
+    ));
 }
 
 #[test]
 fn spin_changes_the_run() {
     // The input does something with loads on: the petal leaves its plane.
     let mut s: ProblemSpec = serde_json::from_str(HVP_009).unwrap();
-    s.models.attitude = "quaternion".into();
+    s.models.attitude = Some(Attitude::Quaternion);
     s.solver.end_time = 5e-4;
     let (_, still) = run(&s);
     s.initial.spin = 300.0;

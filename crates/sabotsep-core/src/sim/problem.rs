@@ -73,10 +73,6 @@ pub struct Problem {
     pub contact: ContactModel,
     /// Spin of the whole package about the rod axis at t = 0, rad/s (model.md §7.3.1).
     pub spin: f64,
-    /// How the petal is held while on the rod (model.md §4.4).
-    pub contact: ContactModel,
-    /// Spin of the whole package about the rod axis at t = 0, rad/s (model.md §7.3.1).
-    pub spin: f64,
     pub attitude: AttitudeForm,
     pub tableau: Tableau,
     pub options: Options,
@@ -351,6 +347,8 @@ fn solver_of(spec: &ProblemSpec, choices: &RunChoices) -> Result<SolverSection, 
         output_interval,
         end_time,
     })
+}
+
 /// lbf/ft and ft in SI (the deck's units, model.md §1.1).
 const LBF_PER_FT: f64 = 4.4482216152605 / 0.3048;
 const FT: f64 = 0.3048;
