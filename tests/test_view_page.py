@@ -89,7 +89,7 @@ def test_each_petal_and_the_rod_have_a_legend_entry_and_lines(scene, figure):
         assert sum(bool(d.showlegend) for d in mine) == 1  # one entry toggles both
         assert len({d.line.color for d in mine}) == 1
     key = [d.name for d in figure.data if d.legendgroup == "key"]
-    assert key == ["interaction", "free flight", "◆ on the rod"]
+    assert key == ["interaction", "free flight", "on the rod"]
 
 
 def test_plotly_directory_writes_the_library_once_beside_a_small_page(run_dir, tmp_path):
@@ -114,3 +114,12 @@ def test_view_command_takes_plotly_directory(run_dir, capsys):
     assert main(["view", str(run_dir), "--plotly", "directory"]) == 0
     assert (run_dir / PLOTLY_JS).is_file()
     assert PLOTLY_JS in capsys.readouterr().out
+
+
+def test_dotted_lines_mark_where_each_petal_enters_free_flight(scene, figure):
+    lines = [shape for shape in figure.layout.shapes if shape.line.dash == "dot"]
+    assert len(lines) == 2 * len(scene.petals)  # in both 2-D plots
+    for track in scene.petals:
+        first = track.frame[track.frame["regime"] == "free_flight"]["x_m"].iloc[0]
+        assert 4.2 < first < 4.4  # hvp_009: 4.32 m, to the output spacing
+        assert sum(shape.x0 == first for shape in lines) >= 2

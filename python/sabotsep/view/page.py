@@ -128,6 +128,13 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
                 row=row,
                 col=2,
             )
+    for track in petals:  # where free flight begins, as the trajectory tabulates it
+        free = np.flatnonzero(track.frame["regime"].astype(str).to_numpy() == "free_flight")
+        if free.size:
+            x = float(track.frame["x_m"].iloc[free[0]])
+            style = {"color": colours[track.name], "dash": "dot", "width": 1}
+            for row in (1, 2):
+                fig.add_vline(x=x, line=style, row=row, col=2)
     _add_colour_key(fig, go)
     marker = {"mode": "markers", "marker": {"size": 9, "color": "black"}, "showlegend": False}
     fig.add_trace(go.Scatter(name="now", **marker, **_marks(petals, rows[0], "dr")), row=1, col=2)
@@ -192,7 +199,7 @@ def _contact_points(scene: Scene, row: int) -> dict:
 def _add_colour_key(fig, go) -> None:
     """Legend entries for the two channels of the scene and the plates."""
     key = [(REGIME_LABELS[r], "square", c) for r, c in REGIME_COLOURS.items()]
-    key.append((f"◆ {CONTACT_LABEL}", "diamond", CONTACT_COLOUR))
+    key.append((CONTACT_LABEL, "diamond", CONTACT_COLOUR))
     for label, symbol, colour in key:
         fig.add_trace(
             go.Scatter(
