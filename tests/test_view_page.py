@@ -109,11 +109,16 @@ def test_plotly_directory_writes_the_library_once_beside_a_small_page(run_dir, t
         write_view(run_dir, plotly="cdn")
 
 
-def test_view_command_takes_plotly_directory(run_dir, capsys):
-    (run_dir / PLOTLY_JS).unlink(missing_ok=True)
-    assert main(["view", str(run_dir), "--plotly", "directory"]) == 0
-    assert (run_dir / PLOTLY_JS).is_file()
+def test_view_command_takes_plotly_directory(tmp_path, capsys):
+    result = simulate("hvp_009", {"solver.end_time": "0.3 ms"})
+    write_run(result, result.case, tmp_path)
+    assert main(["view", str(tmp_path), "--plotly", "directory"]) == 0
+    assert (tmp_path / PLOTLY_JS).is_file()
     assert PLOTLY_JS in capsys.readouterr().out
+    with pytest.raises(SystemExit) as refused:  # argparse refuses it
+        main(["view", str(tmp_path), "--plotly", "cdn"])
+    assert refused.value.code == 2
+    assert "invalid choice: 'cdn'" in capsys.readouterr().err
 
 
 def test_dotted_lines_mark_where_each_petal_enters_free_flight(scene, figure):
