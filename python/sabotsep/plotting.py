@@ -123,6 +123,14 @@ def new_figure(size: tuple[float, float] = (8.0, 6.0)) -> Figure:
     return Figure(figsize=size, layout="constrained")
 
 
+def figure_of(axes: Axes) -> Figure:
+    """The (root) figure an Axes is drawn on."""
+    figure = axes.get_figure(root=True)
+    if figure is None:
+        raise PlotError("ax: the Axes given belongs to no figure")
+    return figure
+
+
 def panels(
     ax: Axes | Sequence[Axes] | None,
     count: int,
@@ -175,7 +183,7 @@ def displacement_axes(
     angular.set_xlabel(axis_label("x_m"))
     for axes in (radial, angular):
         axes.grid(True, alpha=0.3)
-    return radial.figure, radial, angular
+    return figure_of(radial), radial, angular
 
 
 def finish(figure: Figure, title: str) -> Figure:
@@ -248,7 +256,7 @@ def trajectory_figure(
         track = result.body(name)
         (line,) = radial.plot(track["x_m"], 1e3 * track["dr_m"], label=name)
         angular.plot(track["x_m"], track["alpha_deg"], color=line.get_color(), label=name)
-        colours[name] = line.get_color()
+        colours[name] = str(line.get_color())
     marks = free_flight_marks(result)
     for axes in (radial, angular):
         _mark_free_flight(axes, marks, colours)
@@ -277,7 +285,7 @@ def rod_panels(result: SimulationResult, ax: Sequence[Axes] | None = None) -> Fi
     radial.set_title("the rod, at its own scale", fontsize="medium")
     for axes in (radial, angular):
         axes.grid(True, alpha=0.3)
-    return radial.figure
+    return figure_of(radial)
 
 
 def plot_trajectory(result: SimulationResult, case_name: str, preset: str, path: Path) -> Path:

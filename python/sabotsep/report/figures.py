@@ -18,6 +18,7 @@ from sabotsep.plotting import (
     add_feet_axis,
     add_inch_axis,
     axis_label,
+    figure_of,
     new_figure,
     save_figure,
 )
@@ -64,7 +65,7 @@ def _values(curve: Curve, quantity: str) -> np.ndarray:
 def _titled(axes: Axes, title: str) -> Figure:
     axes.set_title(title, fontsize="medium")
     axes.legend(loc="upper left", fontsize="small")
-    return axes.figure
+    return figure_of(axes)
 
 
 def figure9_panel(fig9: Figure9, quantity: str, ax: Axes | None = None) -> Figure:
@@ -134,7 +135,7 @@ def figure9_steps(fig9: Figure9, ax: Axes | None = None) -> Figure:
         0, 1.12 * max(max(paper), max(a + r for a, r in zip(accepted, rejected, strict=True)))
     )
     axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize="small")
-    return axes.figure
+    return figure_of(axes)
 
 
 def data_label(points: list[MeasuredPoint]) -> str:

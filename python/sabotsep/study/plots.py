@@ -13,7 +13,15 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from sabotsep.plotting import axis_label, display_unit, new_figure, panels, quantity, save_figure
+from sabotsep.plotting import (
+    axis_label,
+    display_unit,
+    figure_of,
+    new_figure,
+    panels,
+    quantity,
+    save_figure,
+)
 from sabotsep.study.paths import StudyError
 from sabotsep.study.stats import OUTPUTS, convergence
 
@@ -51,7 +59,7 @@ def xy_figure(
     axes.set_xlabel(x_label)
     axes.set_ylabel(y_label)
     axes.grid(alpha=0.3)
-    return axes.figure
+    return figure_of(axes)
 
 
 def convergence_figure(frame: pd.DataFrame, ax: Sequence[Axes] | None = None) -> Figure:
@@ -76,7 +84,7 @@ def convergence_figure(frame: pd.DataFrame, ax: Sequence[Axes] | None = None) ->
         axes.grid(alpha=0.3)
     grid[-1].set_xlabel("samples")
     grid[0].legend(fontsize=7)
-    return grid[0].figure
+    return figure_of(grid[0])
 
 
 def dispersion_figure(

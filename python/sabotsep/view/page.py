@@ -5,6 +5,7 @@ animated 3-D discard, the linked displacement plots and the witness plates
 from __future__ import annotations
 
 import html
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -400,7 +401,7 @@ def plate_figure(crossings: list[Crossing], distance_m: float):
 
 def write_view(
     result_dir: str | Path,
-    plates_m: list[float] = (),
+    plates_m: Sequence[float] = (),
     max_frames: int = DEFAULT_MAX_FRAMES,
     phi_steps: int = DEFAULT_PHI_STEPS,
     plotly: str = "inline",

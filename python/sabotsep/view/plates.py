@@ -20,7 +20,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from sabotsep.plotting import display_unit, new_figure, save_figure
+from sabotsep.plotting import display_unit, figure_of, new_figure, save_figure
 from sabotsep.view.scene import Scene, Track, ViewError, petal_mesh
 
 PLATE_PHI_STEPS = 24
@@ -189,6 +189,7 @@ def _plate_axes(ax: Axes | None, title: str) -> Axes:
 def plate_picture(crossings: list[Crossing], distance_m: float, ax: Axes | None = None) -> Figure:
     """The plate with matplotlib: footprints filled by regime, a ◆ at the
     pivot of a petal on the rod; cg marks; the rod; seen from downrange, in mm."""
+    from matplotlib.artist import Artist
     from matplotlib.collections import PolyCollection
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -218,7 +219,9 @@ def plate_picture(crossings: list[Crossing], distance_m: float, ax: Axes | None 
         ay, az = 1e3 * c.axis * 20  # the body axis direction, 20 mm per unit
         axes.annotate("", (y + ay, z + az), (y, z), arrowprops={"arrowstyle": "->"})
     seen = list(dict.fromkeys(c.regime for c in crossings if c.body != "rod"))
-    legend = [Patch(color=regime_colour(r), label=REGIME_LABELS.get(r, r)) for r in seen]
+    legend: list[Artist] = [
+        Patch(color=regime_colour(r), label=REGIME_LABELS.get(r, r)) for r in seen
+    ]
     if any(c.on_rod for c in crossings):
         legend.append(
             Line2D([], [], marker="D", color=CONTACT_COLOUR, ls="none", label=CONTACT_LABEL)
@@ -228,7 +231,7 @@ def plate_picture(crossings: list[Crossing], distance_m: float, ax: Axes | None 
     axes.set_xlabel("Y (mm)")
     axes.set_ylabel("Z (mm)")
     axes.autoscale_view()
-    return axes.figure
+    return figure_of(axes)
 
 
 def write_plate_png(crossings: list[Crossing], distance_m: float, path: str | Path) -> Path:
@@ -329,7 +332,7 @@ def dispersion_figure(
             fontsize="small",
         )
         axes.legend(fontsize="x-small", loc="upper right")
-    figure = ax[0].figure
+    figure = figure_of(ax[0])
     figure.suptitle(f"dispersion at {distance_m:g} m, each body at its own scale")
     return figure
 
