@@ -40,8 +40,11 @@ def figure(scene):
     return scene_figure(scene, MAX_FRAMES, 4)
 
 
-def _petal_meshes(data):
-    return [d for d in data if d.type == "mesh3d" and d.name.startswith("petal")]
+def _frame_meshes(frame):
+    """A frame's petal meshes: vertices and colour only (the triangles stay)."""
+    meshes = [d for d in frame.data if d.type == "mesh3d"]
+    assert all(d.i is None and d.name is None for d in meshes)
+    return meshes
 
 
 def test_mesh_colour_is_the_regime_and_the_contact_marker_is_the_contact(scene, figure):
@@ -49,7 +52,7 @@ def test_mesh_colour_is_the_regime_and_the_contact_marker_is_the_contact(scene, 
     assert len(figure.frames) == len(rows)
     seen = set()
     for frame, row in zip(figure.frames, rows, strict=True):
-        meshes = _petal_meshes(frame.data)
+        meshes = _frame_meshes(frame)
         contact = next(d for d in frame.data if d.type == "scatter3d")
         for mesh, track, x in zip(meshes, scene.petals, contact.x, strict=True):
             regime = track.frame["regime"].iloc[row]

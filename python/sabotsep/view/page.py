@@ -90,6 +90,13 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
         v = scene.petal_vertices(track, row, vb)
         return _mesh(go, v, tris, track.name, regime_colour(regime_at(track, row)))
 
+    def petal_moved(track: Track, row: int):
+        """A frame's update of a petal: its vertices (float32 is ample for
+        drawing) and colour; the triangles stay those of the first frame."""
+        v = scene.petal_vertices(track, row, vb).astype(np.float32)
+        colour = regime_colour(regime_at(track, row))
+        return go.Mesh3d(x=v[:, 0], y=v[:, 1], z=v[:, 2], color=colour)
+
     def contact_trace(row: int):
         return go.Scatter3d(name=CONTACT_LABEL, **_contact_points(scene, row))
 
@@ -149,7 +156,7 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
     # All petals share the time grid of the lead petal (one run, one output grid).
     frames = []
     for row in rows:
-        data = [petal_trace(t, min(row, len(t.frame) - 1)) for t in petals]
+        data = [petal_moved(t, min(row, len(t.frame) - 1)) for t in petals]
         data += [
             contact_trace(row),
             go.Scatter(**_marks(petals, row, "dr")),
