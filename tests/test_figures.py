@@ -262,3 +262,21 @@ def test_report_panels_say_synthetic_too():
 def test_save_figure_writes_through_the_figures_own_canvas(tmp_path, full_run):
     path = save_figure(full_run.plot(), tmp_path / "t.png")
     assert path.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_convergence_panels_are_labelled_in_words_and_fitted_units():
+    import pandas as pd
+
+    rng = np.random.default_rng(3)
+    frame = pd.DataFrame(
+        {
+            "rod_jump_angle_rad": 3e-5 + 1e-6 * rng.standard_normal(50),
+            "free_flight_x_m": 4.3 + 0.01 * rng.standard_normal(50),
+            "error": [None] * 50,
+        }
+    )
+    figure = StudyPlots(frame).convergence()
+    labels = [a.get_ylabel() for a in figure.axes]
+    assert labels == ["rod jump angle (µrad)", "downrange distance of free flight (m)"]
+    mean = figure.axes[0].get_lines()[0].get_ydata()[-1]
+    assert mean == pytest.approx(1e6 * frame["rod_jump_angle_rad"].mean())
