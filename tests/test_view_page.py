@@ -40,8 +40,11 @@ def figure(scene):
     return scene_figure(scene, MAX_FRAMES, 4)
 
 
-def _petal_meshes(data):
-    return [d for d in data if d.type == "mesh3d" and d.name.startswith("petal")]
+def _frame_meshes(frame):
+    """A frame's petal meshes: vertices and colour only (the triangles stay)."""
+    meshes = [d for d in frame.data if d.type == "mesh3d"]
+    assert all(d.i is None and d.name is None for d in meshes)
+    return meshes
 
 
 def test_mesh_colour_is_the_regime_and_the_contact_marker_is_the_contact(scene, figure):
@@ -49,7 +52,7 @@ def test_mesh_colour_is_the_regime_and_the_contact_marker_is_the_contact(scene, 
     assert len(figure.frames) == len(rows)
     seen = set()
     for frame, row in zip(figure.frames, rows, strict=True):
-        meshes = _petal_meshes(frame.data)
+        meshes = _frame_meshes(frame)
         contact = next(d for d in frame.data if d.type == "scatter3d")
         for mesh, track, x in zip(meshes, scene.petals, contact.x, strict=True):
             regime = track.frame["regime"].iloc[row]
@@ -89,7 +92,7 @@ def test_each_petal_and_the_rod_have_a_legend_entry_and_lines(scene, figure):
         assert sum(bool(d.showlegend) for d in mine) == 1  # one entry toggles both
         assert len({d.line.color for d in mine}) == 1
     key = [d.name for d in figure.data if d.legendgroup == "key"]
-    assert key == ["interaction", "free flight", "◆ on the rod"]
+    assert key == ["interaction", "free flight", "on the rod"]
 
 
 def test_plotly_directory_writes_the_library_once_beside_a_small_page(run_dir, tmp_path):
@@ -109,8 +112,22 @@ def test_plotly_directory_writes_the_library_once_beside_a_small_page(run_dir, t
         write_view(run_dir, plotly="cdn")
 
 
-def test_view_command_takes_plotly_directory(run_dir, capsys):
-    (run_dir / PLOTLY_JS).unlink(missing_ok=True)
-    assert main(["view", str(run_dir), "--plotly", "directory"]) == 0
-    assert (run_dir / PLOTLY_JS).is_file()
+def test_view_command_takes_plotly_directory(tmp_path, capsys):
+    result = simulate("hvp_009", {"solver.end_time": "0.3 ms"})
+    write_run(result, result.case, tmp_path)
+    assert main(["view", str(tmp_path), "--plotly", "directory"]) == 0
+    assert (tmp_path / PLOTLY_JS).is_file()
     assert PLOTLY_JS in capsys.readouterr().out
+    with pytest.raises(SystemExit) as refused:  # argparse refuses it
+        main(["view", str(tmp_path), "--plotly", "cdn"])
+    assert refused.value.code == 2
+    assert "invalid choice: 'cdn'" in capsys.readouterr().err
+
+
+def test_dotted_lines_mark_where_each_petal_enters_free_flight(scene, figure):
+    lines = [shape for shape in figure.layout.shapes if shape.line.dash == "dot"]
+    assert len(lines) == 2 * len(scene.petals)  # in both 2-D plots
+    for track in scene.petals:
+        first = track.frame[track.frame["regime"] == "free_flight"]["x_m"].iloc[0]
+        assert 4.2 < first < 4.4  # hvp_009: 4.32 m, to the output spacing
+        assert sum(shape.x0 == first for shape in lines) >= 2

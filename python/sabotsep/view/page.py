@@ -5,6 +5,7 @@ animated 3-D discard, the linked displacement plots and the witness plates
 from __future__ import annotations
 
 import html
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -89,6 +90,13 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
         v = scene.petal_vertices(track, row, vb)
         return _mesh(go, v, tris, track.name, regime_colour(regime_at(track, row)))
 
+    def petal_moved(track: Track, row: int):
+        """A frame's update of a petal: its vertices (float32 is ample for
+        drawing) and colour; the triangles stay those of the first frame."""
+        v = scene.petal_vertices(track, row, vb).astype(np.float32)
+        colour = regime_colour(regime_at(track, row))
+        return go.Mesh3d(x=v[:, 0], y=v[:, 1], z=v[:, 2], color=colour)
+
     def contact_trace(row: int):
         return go.Scatter3d(name=CONTACT_LABEL, **_contact_points(scene, row))
 
@@ -128,6 +136,13 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
                 row=row,
                 col=2,
             )
+    for track in petals:  # where free flight begins, as the trajectory tabulates it
+        free = np.flatnonzero(track.frame["regime"].astype(str).to_numpy() == "free_flight")
+        if free.size:
+            x = float(track.frame["x_m"].iloc[free[0]])
+            style = {"color": colours[track.name], "dash": "dot", "width": 1}
+            for row in (1, 2):
+                fig.add_vline(x=x, line=style, row=row, col=2)
     _add_colour_key(fig, go)
     marker = {"mode": "markers", "marker": {"size": 9, "color": "black"}, "showlegend": False}
     fig.add_trace(go.Scatter(name="now", **marker, **_marks(petals, rows[0], "dr")), row=1, col=2)
@@ -141,7 +156,7 @@ def scene_figure(scene: Scene, max_frames: int = DEFAULT_MAX_FRAMES, phi_steps=D
     # All petals share the time grid of the lead petal (one run, one output grid).
     frames = []
     for row in rows:
-        data = [petal_trace(t, min(row, len(t.frame) - 1)) for t in petals]
+        data = [petal_moved(t, min(row, len(t.frame) - 1)) for t in petals]
         data += [
             contact_trace(row),
             go.Scatter(**_marks(petals, row, "dr")),
@@ -192,7 +207,7 @@ def _contact_points(scene: Scene, row: int) -> dict:
 def _add_colour_key(fig, go) -> None:
     """Legend entries for the two channels of the scene and the plates."""
     key = [(REGIME_LABELS[r], "square", c) for r, c in REGIME_COLOURS.items()]
-    key.append((f"◆ {CONTACT_LABEL}", "diamond", CONTACT_COLOUR))
+    key.append((CONTACT_LABEL, "diamond", CONTACT_COLOUR))
     for label, symbol, colour in key:
         fig.add_trace(
             go.Scatter(
@@ -393,7 +408,7 @@ def plate_figure(crossings: list[Crossing], distance_m: float):
 
 def write_view(
     result_dir: str | Path,
-    plates_m: list[float] = (),
+    plates_m: Sequence[float] = (),
     max_frames: int = DEFAULT_MAX_FRAMES,
     phi_steps: int = DEFAULT_PHI_STEPS,
     plotly: str = "inline",
