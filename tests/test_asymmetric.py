@@ -41,9 +41,11 @@ def test_asymmetric_without_rod_mass_names_the_field():
         type(load_case("hvp_009")).from_dict(data)
 
 
-def test_symmetric_summary_has_no_rod_numbers():
+def test_symmetric_summary_has_an_undisturbed_rod():
     summary = simulate("hvp_009", {"solver.end_time": "0.2 ms"}).summary
-    assert "rod_transverse_velocity_m_s" not in summary
+    assert summary["rod_transverse_velocity_m_s"]["magnitude"] == 0.0
+    assert summary["rod_angular_rate_rad_s"]["magnitude"] == 0.0
+    assert summary["rod_jump_angle_rad"] == 0.0
 
 
 def test_run_writes_the_rod_disturbance(tmp_path):
@@ -58,13 +60,15 @@ def test_run_writes_the_rod_disturbance(tmp_path):
     assert v["Z"] > 1e-3 and abs(v["Y"]) < 1e-9 * v["Z"]
     assert v["magnitude"] == pytest.approx(math.hypot(v["Y"], v["Z"]))
     assert w["magnitude"] > 0.0
-    velocity = load_case("hvp_009").core_dict()["projectile"]["velocity"]
-    assert summary["rod_jump_angle_rad"] == pytest.approx(v["magnitude"] / velocity)
     assert any(e["name"] == "release:petal2" for e in summary["events"])
     frame = pd.read_csv(tmp_path / "trajectory.csv")
     assert set(frame["body"]) == {"petal1", "petal2", "petal3", "petal4", "rod"}
     rod_rows = frame[frame["body"] == "rod"]
     assert rod_rows["vZ_m_s"].iloc[-1] == pytest.approx(v["Z"])
+    # the jump angle: the rod cg's velocity against the axis (model.md §7.5.1)
+    velocity = load_case("hvp_009").core_dict()["projectile"]["velocity"]
+    axial = velocity + rod_rows["vX_m_s"].iloc[-1]
+    assert summary["rod_jump_angle_rad"] == pytest.approx(math.atan2(v["magnitude"], axial))
 
 
 def test_simulate_overrides_give_the_same_rod_numbers():
@@ -74,3 +78,33 @@ def test_simulate_overrides_give_the_same_rod_numbers():
     assert result.summary["rod_transverse_velocity_m_s"]["Z"] == pytest.approx(
         rod["vZ_m_s"].iloc[-1]
     )
+
+
+def test_run_summary_is_the_batch_summary_for_an_uneven_discard():
+    """One summary: the single run and the study table report the same
+    numbers for a discard whose petals differ (first and last differ)."""
+    from sabotsep import _core
+
+    pitching = {**DELAYED, "initial.pitch_rates": ["0 rad/s", "0 rad/s", "150 rad/s", "0 rad/s"]}
+    single = simulate("hvp_009", pitching)
+    summary = single.summary
+    assert summary["free_flight_first_t_s"] < summary["free_flight_last_t_s"]
+    batch = _core.simulate_batch([single.case.to_core_json()], [], 1)
+    for name in (
+        "lift_off_first_t_s",
+        "lift_off_last_t_s",
+        "free_flight_first_t_s",
+        "free_flight_last_t_s",
+        "free_flight_first_x_m",
+        "free_flight_last_x_m",
+        "rod_jump_angle_rad",
+    ):
+        got = summary[name]
+        assert batch[name][0] == (math.nan if got is None else got) or (
+            got is None and math.isnan(batch[name][0])
+        ), name
+    for name in ("rod_transverse_velocity_m_s", "rod_angular_rate_rad_s"):
+        assert batch[name][0] == summary[name]["magnitude"], name
+    times = [p["free_flight_t_s"] for p in summary["petals"].values()]
+    assert summary["free_flight_first_t_s"] == min(times)
+    assert summary["free_flight_last_t_s"] == max(times)

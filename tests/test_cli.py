@@ -69,6 +69,31 @@ def test_run_writes_outputs_and_prints_a_summary(tmp_path, capsys, fake_simulati
     assert case.models.scoop_geometry == "segments"  # simulate gets the resolved case
 
 
+def test_run_printout_is_the_summary_for_petals_starting_in_free_flight(tmp_path, capsys):
+    """hvp_015's petals meet the free-flight switch at rest (t = 0): the
+    printout and summary.json say so alike, from the one summary."""
+    assert main(["run", "hvp_015", "--out", str(tmp_path)]) == EXIT_OK
+    out = capsys.readouterr().out
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    for name, petal in summary["petals"].items():
+        assert petal["free_flight_t_s"] == 0.0, name
+        assert f"{name}: free flight from x = 0 m (t = 0 ms)" in out
+    assert summary["free_flight_first_t_s"] == summary["free_flight_last_t_s"] == 0.0
+    assert "rod: final r = 0 mm" in out
+
+
+def test_set_repairs_a_case_file_before_it_is_validated(tmp_path, fake_simulation):
+    broken = load_case("hvp_009").to_dict()
+    broken["petal"]["mass"] = "-1 kg"
+    path = tmp_path / "broken.toml"
+    import tomli_w
+
+    path.write_text(tomli_w.dumps(broken))
+    assert main(["run", str(path), "--out", str(tmp_path / "a")]) == EXIT_BAD_INPUT
+    fixed = ["--set", "petal.mass=0.1 kg"]
+    assert main(["run", str(path), "--out", str(tmp_path / "b"), *fixed]) == EXIT_OK
+
+
 def test_run_default_out_dir_is_runs_case(tmp_path, monkeypatch, fake_simulation):
     monkeypatch.chdir(tmp_path)
     assert main(["run", "hvp_016"]) == EXIT_OK

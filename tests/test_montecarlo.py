@@ -142,7 +142,7 @@ def test_serial_threads_processes_identical_and_resume_loses_nothing(tmp_path):
         procs.close()
     pd.testing.assert_frame_equal(serial, threads)
     pd.testing.assert_frame_equal(serial, processes)
-    assert serial["free_flight_x_m"].nunique() >= 8  # the draws reached the core
+    assert serial["free_flight_last_x_m"].nunique() >= 8  # the draws reached the core
 
     out = tmp_path / "resumed"
     with pytest.raises(StudyInterrupted):
@@ -171,7 +171,7 @@ def test_montecarlo_command_writes_samples_statistics_and_plot(tmp_path):
     assert st["samples"] == 10 and st["failed"] == 0
     rod = st["outputs"]["rod_transverse_velocity_m_s"]
     assert rod["mean"] == 0.0 and rod["std"] == 0.0  # symmetric: the rod is undisturbed
-    ff = st["outputs"]["free_flight_x_m"]
+    ff = st["outputs"]["free_flight_last_x_m"]
     assert ff["mean_ci"][0] <= ff["mean"] <= ff["mean_ci"][1]
     assert [r["input"] for r in ff["sensitivity"]] == ["freestream.pressure"]
     assert (out / "convergence.png").stat().st_size > 0

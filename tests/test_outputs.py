@@ -42,7 +42,30 @@ def fake_result(error: str | None = None, bodies=("petal1", "petal2")) -> Simula
         "error": np.full_like(t, 1e-6),
         "accepted": np.array([True] * (len(t) - 1) + [False]),
     }
-    summary = {"steps": int(step_log["accepted"].sum()), "free_flight_t_s": np.float64(1e-3)}
+    # shaped as the core's run summary (docs/model.md §7.5.1)
+    summary = {
+        "n_steps": int(step_log["accepted"].sum()),
+        "free_flight_last_t_s": FREE_FLIGHT_T,
+        "petals": {
+            name: {
+                "lift_off_t_s": None,
+                "free_flight_t_s": FREE_FLIGHT_T,
+                "free_flight_x_m": VELOCITY * FREE_FLIGHT_T,
+            }
+            for name in bodies
+        },
+        "final": {
+            name: {
+                "t_s": t[-1],
+                "x_m": VELOCITY * t[-1],
+                "r_m": 0.0107 + 1.0e3 * k * t[-1] ** 2,
+                "dr_m": 1.0e3 * k * t[-1] ** 2,
+                "alpha_deg": 1.0e4 * k * t[-1],
+                "vr_m_s": 2.0e3 * k * t[-1],
+            }
+            for k, name in enumerate(bodies, start=1)
+        },
+    }
     return SimulationResult(
         {k: np.asarray(v) for k, v in columns.items()}, step_log, summary, error
     )
@@ -152,8 +175,8 @@ def test_summary_json_carries_case_models_and_version(tmp_path):
     paths = write_run(fake_result(error="step size underflow at t = 1e-3 s"), case, tmp_path)
     summary = json.loads(paths["summary.json"].read_text())
     assert summary["sabotsep_version"] == __version__
-    assert summary["steps"] == N_TIMES - 1
-    assert summary["free_flight_t_s"] == 1e-3
+    assert summary["n_steps"] == N_TIMES - 1
+    assert summary["free_flight_last_t_s"] == 1e-3
     assert summary["error"].startswith("step size underflow")
     assert summary["models"]["scoop_geometry"] == "segments"
     # the attitude form as run, though the resolved case leaves it unset

@@ -38,7 +38,8 @@ def test_the_regime_switch_is_logged_and_latched(hvp_009):
     regimes = petal["regime"].tolist()
     first_free = regimes.index("free_flight")
     assert set(regimes[first_free:]) == {"free_flight"}
-    switch = hvp_009.summary["free_flight_t_s"]
+    switch = hvp_009.summary["petals"]["petal1"]["free_flight_t_s"]
+    assert switch == hvp_009.summary["free_flight_last_t_s"]  # symmetric: all alike
     assert switch == pytest.approx(petal["t_s"].iloc[first_free], abs=1e-12)
     # Located where the switch margin crosses zero: the last interaction row
     # is at the event; the margin is undefined (NaN) once latched.

@@ -104,8 +104,7 @@ pub struct FieldSpec {
     check: Check,
 }
 
-/// The most scoop segments a deck may hold (Tables 2–4: THETF1..3, R1..R4).
-pub const MAX_SCOOP_SEGMENTS: usize = 3;
+pub use crate::geometry::MAX_SCOOP_SEGMENTS;
 /// Lines 1..17 are common to both layouts (with line 5 differing).
 pub const COMMON_LINES: usize = 17;
 /// Two values agree when within this relative distance; the writer then keeps

@@ -2,7 +2,7 @@
 //! failures recorded per run, and the summaries agree with single runs.
 
 use sabotsep_core::batch::{self, BatchOptions, RunSummary};
-use sabotsep_core::sim;
+use sabotsep_core::sim::{self, summary};
 
 const HVP_009: &str = include_str!("batch_data/hvp_009.json");
 
@@ -58,7 +58,8 @@ fn batch_is_independent_of_thread_count_and_matches_single_runs() {
             .iter()
             .find(|e| e.name == "free_flight")
             .expect("hvp_009 reaches free flight");
-        assert_eq!(s.free_flight_t_s, ev.t);
+        assert_eq!(s.free_flight_first_t_s, ev.t);
+        assert_eq!(s.free_flight_last_t_s, ev.t);
         assert_eq!(s.n_steps, single.trajectory.n_steps);
         assert_eq!(s.n_fevals, single.trajectory.n_fevals);
         // The station beyond the run is not reported; those within are.
@@ -66,9 +67,9 @@ fn batch_is_independent_of_thread_count_and_matches_single_runs() {
         assert!(s.stations[0].dr_min_m.is_finite());
         // Symmetric discard: every petal alike, the rod undisturbed.
         assert_eq!(s.stations[1].dr_min_m, s.stations[1].dr_max_m);
-        assert_eq!(s.rod_transverse_velocity_m_s, 0.0);
-        assert_eq!(s.rod_angular_rate_rad_s, 0.0);
-        assert_eq!(s.rod_jump_angle_rad, 0.0);
+        assert_eq!(s.rod.transverse_speed(), 0.0);
+        assert_eq!(s.rod.transverse_rate(), 0.0);
+        assert_eq!(s.rod.jump_angle_rad, 0.0);
         // hvp_009's petals pivot on the rod until the end: no lift-off, so
         // no clearance off the rod to report.
         let lifted = single
@@ -76,11 +77,11 @@ fn batch_is_independent_of_thread_count_and_matches_single_runs() {
             .events
             .iter()
             .any(|e| e.name == "lift_off");
-        assert_eq!(s.lift_off_t_s.is_nan(), !lifted);
+        assert_eq!(s.lift_off_first_t_s.is_nan(), !lifted);
         assert_eq!(s.min_clearance_m.is_nan(), !lifted);
     }
     // Lower range pressure, lower loads: the petal lifts off no earlier.
-    assert!(one[3].free_flight_t_s != one[0].free_flight_t_s);
+    assert!(one[3].free_flight_last_t_s != one[0].free_flight_last_t_s);
 }
 
 #[test]
@@ -106,34 +107,35 @@ fn bad_batch_options_are_named() {
 }
 
 /// Asymmetric discard (one petal let go 10 µs late, another pitching): the
-/// rod numbers read from the trajectory's rod rows agree with the
-/// simulation's own end-of-run rod disturbance, and the petals differ.
+/// batch reports the single run's own summary, the rod is disturbed, and
+/// the petals differ, so first and last over the petals differ too.
 #[test]
-fn asymmetric_rod_numbers_agree_with_the_simulation() {
-    let text = include_str!("batch_data/hvp_009_asymmetric.json").to_string();
+fn asymmetric_batch_summary_is_the_single_runs() {
+    // Run on to the deck's 2.25 ms, past every petal's free flight.
+    let mut v: serde_json::Value =
+        serde_json::from_str(include_str!("batch_data/hvp_009_asymmetric.json")).unwrap();
+    v["solver"]["end_time"] = 2.25e-3.into();
+    let text = v.to_string();
     let opts = BatchOptions {
         stations_m: vec![2.0],
         threads: Some(2),
     };
     let s = &batch::run_json(std::slice::from_ref(&text), &opts).unwrap()[0];
     assert_eq!(s.error, None);
-    let single = sim::simulate_json(&text).unwrap();
-    let rod = single
-        .trajectory
-        .rod_disturbance
-        .expect("asymmetric run reports the rod");
-    approx::assert_relative_eq!(
-        s.rod_transverse_velocity_m_s,
-        rod.transverse_speed(),
-        max_relative = 1e-12
-    );
-    approx::assert_relative_eq!(
-        s.rod_angular_rate_rad_s,
-        rod.transverse_rate(),
-        max_relative = 1e-12
-    );
-    // atan(v_T / (V + v_X)) against v_T / V: equal to O(v_T/V)² and v_X/V.
-    approx::assert_relative_eq!(s.rod_jump_angle_rad, rod.jump_angle, max_relative = 1e-4);
-    assert!(s.rod_transverse_velocity_m_s > 0.0);
+    let problem = sim::Problem::from_json(&text).unwrap();
+    let single = summary::of_outcome(&problem, &sim::simulate(&problem), &[2.0]);
+    assert!(same(s, &single), "batch {s:?}\nsingle {single:?}");
+    assert!(s.rod.transverse_speed() > 0.0);
     assert!(s.stations[0].dr_max_m > s.stations[0].dr_min_m);
+    assert!(
+        s.free_flight_last_t_s > s.free_flight_first_t_s,
+        "{:?}",
+        s.petals
+    );
+    // Each petal's free flight is its own located event.
+    for petal in &s.petals {
+        let name = format!("free_flight:{}", petal.body);
+        let event = s.events.iter().find(|e| e.name == name).unwrap();
+        assert_eq!(petal.free_flight_t_s, event.t_s, "{name}");
+    }
 }

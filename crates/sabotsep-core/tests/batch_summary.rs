@@ -1,7 +1,7 @@
 //! The per-run summary against closed forms on hand-built trajectories.
 
 use nalgebra::{Rotation3, Vector3};
-use sabotsep_core::batch::summarise;
+use sabotsep_core::sim::summary::summarise;
 use sabotsep_core::sim::trajectory::{rest_to_inertial, COLUMNS};
 use sabotsep_core::sim::{Problem, ProblemSpec, Trajectory};
 
@@ -102,7 +102,9 @@ fn stations_interpolate_linearly_and_bracket_the_petals() {
     approx::assert_relative_eq!(st.alpha_max_deg, 5.0, max_relative = 1e-12);
     assert!(s.stations[1].dr_min_m.is_nan(), "beyond the run");
     assert!(s.min_clearance_m.is_nan(), "never off the rod");
-    assert!(s.free_flight_t_s.is_nan(), "never in free flight");
+    assert!(s.free_flight_first_t_s.is_nan(), "never in free flight");
+    assert!(s.free_flight_last_t_s.is_nan());
+    assert!(s.lift_off_first_t_s.is_nan(), "never off the rod");
 }
 
 #[test]
@@ -121,10 +123,10 @@ fn rod_disturbance_is_read_at_the_last_output() {
     };
     let rows = vec![("rod", rod(2e-3, 3.0)), ("rod", rod(1e-3, 100.0))];
     let s = summarise(&p, &trajectory(&rows), &[]);
-    assert_eq!(s.rod_transverse_velocity_m_s, 5.0);
-    assert_eq!(s.rod_angular_rate_rad_s, 13.0);
+    assert_eq!(s.rod.transverse_speed(), 5.0);
+    assert_eq!(s.rod.transverse_rate(), 13.0);
     approx::assert_relative_eq!(
-        s.rod_jump_angle_rad,
+        s.rod.jump_angle_rad,
         (5.0 / (v - 10.0)).atan(),
         max_relative = 1e-14
     );
@@ -180,4 +182,53 @@ fn stations_give_the_rod_and_petal_crossing_points() {
         "beyond the run"
     );
     assert!(beyond.petal_y_m.iter().all(|y| y.is_nan()));
+}
+
+#[test]
+fn rod_rates_are_turned_into_the_inertial_frame() {
+    let p = problem();
+    // The rod turned 90° about X̂... as ψ of its 3-1-3 angles about its own
+    // z = Z: body x lies along +Y, so a body rate about x is one about Y.
+    let rows = vec![(
+        "rod",
+        vec![("t_s", 1e-3), ("wx_rad_s", 2.0), ("psi_deg", 90.0)],
+    )];
+    let s = summarise(&p, &trajectory(&rows), &[]);
+    approx::assert_relative_eq!(s.rod.angular_rate_rad_s[0], 2.0, max_relative = 1e-12);
+    assert!(s.rod.angular_rate_rad_s[1].abs() < 1e-15);
+}
+
+#[test]
+fn petal_events_give_first_and_last_over_the_petals() {
+    let p = problem();
+    let row = |t: f64, on_rod: f64| vec![("t_s", t), ("on_rod", on_rod)];
+    // petal1: off the rod at 1 ms, free at 2 ms; petal2: off at 0.5 ms,
+    // free at 3 ms; petal3 free from the start, never off the rod.
+    let rows = vec![
+        ("petal1", row(0.0, 1.0)),
+        ("petal1", row(1e-3, 0.0)),
+        ("petal1", row(2e-3, 0.0)),
+        ("petal2", row(0.0, 1.0)),
+        ("petal2", row(0.5e-3, 0.0)),
+        ("petal2", row(3e-3, 0.0)),
+        ("petal3", row(0.0, 1.0)),
+        ("petal3", row(3e-3, 1.0)),
+    ];
+    let mut tr = trajectory(&rows);
+    for i in [2, 5, 6, 7] {
+        tr.regime[i] = "free_flight";
+    }
+    let s = summarise(&p, &tr, &[]);
+    let lift: Vec<f64> = s.petals.iter().map(|e| e.lift_off_t_s).collect();
+    let free: Vec<f64> = s.petals.iter().map(|e| e.free_flight_t_s).collect();
+    assert_eq!(lift[..2], [1e-3, 0.5e-3]);
+    assert!(lift[2].is_nan());
+    assert_eq!(free, [2e-3, 3e-3, 0.0]);
+    assert_eq!(s.lift_off_first_t_s, 0.5e-3);
+    assert!(s.lift_off_last_t_s.is_nan(), "petal3 never left the rod");
+    assert_eq!(s.free_flight_first_t_s, 0.0);
+    assert_eq!(s.free_flight_last_t_s, 3e-3);
+    assert_eq!(s.free_flight_last_x_m, p.flow.velocity * 3e-3);
+    let last: Vec<(&str, f64)> = s.finals.iter().map(|f| (f.body.as_str(), f.t_s)).collect();
+    assert_eq!(last, [("petal1", 2e-3), ("petal2", 3e-3), ("petal3", 3e-3)]);
 }

@@ -1,4 +1,5 @@
-//! Binding of the core's batch runner: JSON problems in, summary columns out.
+//! Binding of the core's batch runner: JSON problems in, the runs' summaries
+//! (core `sim::summary`) out as columns.
 
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyValueError;
@@ -40,10 +41,19 @@ fn to_columns<'py>(
         "error",
         PyList::new(py, runs.iter().map(|r| r.error.clone()))?,
     )?;
-    d.set_item("lift_off_t_s", column(py, runs, |r| r.lift_off_t_s))?;
-    d.set_item("free_flight_t_s", column(py, runs, |r| r.free_flight_t_s))?;
-    d.set_item("free_flight_x_m", column(py, runs, |r| r.free_flight_x_m))?;
-    d.set_item("end_t_s", column(py, runs, |r| r.end_t_s))?;
+    type RunValue = fn(&RunSummary) -> f64;
+    const RUN_COLUMNS: [(&str, RunValue); 7] = [
+        ("lift_off_first_t_s", |r| r.lift_off_first_t_s),
+        ("lift_off_last_t_s", |r| r.lift_off_last_t_s),
+        ("free_flight_first_t_s", |r| r.free_flight_first_t_s),
+        ("free_flight_last_t_s", |r| r.free_flight_last_t_s),
+        ("free_flight_first_x_m", |r| r.free_flight_first_x_m),
+        ("free_flight_last_x_m", |r| r.free_flight_last_x_m),
+        ("end_t_s", |r| r.end_t_s),
+    ];
+    for (name, value) in RUN_COLUMNS {
+        d.set_item(name, column(py, runs, value))?;
+    }
     for (j, &x) in stations.iter().enumerate() {
         for (quantity, value) in STATION_COLUMNS {
             d.set_item(
@@ -72,15 +82,15 @@ fn to_columns<'py>(
     }
     d.set_item(
         "rod_transverse_velocity_m_s",
-        column(py, runs, |r| r.rod_transverse_velocity_m_s),
+        column(py, runs, |r| r.rod.transverse_speed()),
     )?;
     d.set_item(
         "rod_angular_rate_rad_s",
-        column(py, runs, |r| r.rod_angular_rate_rad_s),
+        column(py, runs, |r| r.rod.transverse_rate()),
     )?;
     d.set_item(
         "rod_jump_angle_rad",
-        column(py, runs, |r| r.rod_jump_angle_rad),
+        column(py, runs, |r| r.rod.jump_angle_rad),
     )?;
     d.set_item("min_clearance_m", column(py, runs, |r| r.min_clearance_m))?;
     d.set_item("n_steps", column(py, runs, |r| r.n_steps as f64))?;

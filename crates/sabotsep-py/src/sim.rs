@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use sabotsep_core::integrate::{self, OdeSystem};
 use sabotsep_core::sim::symmetric::{free_scales, rest_state, solve_plain, FreePhase};
-use sabotsep_core::sim::{self, Outcome, Problem, Regime};
+use sabotsep_core::sim::{self, summary, Outcome, Problem, Regime, RunSummary};
 
 pyo3::create_exception!(
     _core,
@@ -81,28 +81,112 @@ fn outcome_to_dict<'py>(py: Python<'py>, out: Outcome) -> PyResult<Bound<'py, Py
     d.set_item("n_rejected", tr.n_rejected)?;
     d.set_item("n_fevals", tr.n_fevals)?;
     d.set_item("error", out.error)?;
-    match tr.rod_disturbance {
-        Some(rod) => {
-            let r = PyDict::new(py);
-            r.set_item("transverse_velocity_m_s", rod.transverse_velocity.to_vec())?;
-            r.set_item("angular_rate_rad_s", rod.angular_rate.to_vec())?;
-            r.set_item("jump_angle_rad", rod.jump_angle)?;
-            d.set_item("rod", r)?;
-        }
-        None => d.set_item("rod", py.None())?,
+    Ok(d)
+}
+
+/// A number of the summary: None where it is not reached or not defined.
+fn reached(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// The run's one summary (core `sim::summary`, model.md §7.5.1) as the
+/// nested dict summary.json holds.
+pub fn summary_to_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "status",
+        if s.error.is_some() {
+            "failed"
+        } else {
+            "finished"
+        },
+    )?;
+    d.set_item("error", s.error.clone())?;
+    d.set_item("n_steps", s.n_steps)?;
+    d.set_item("n_rejected", s.n_rejected)?;
+    d.set_item("n_fevals", s.n_fevals)?;
+    let events = PyList::empty(py);
+    for e in &s.events {
+        let ev = PyDict::new(py);
+        ev.set_item("name", &e.name)?;
+        ev.set_item("t_s", e.t_s)?;
+        ev.set_item("x_m", e.x_m)?;
+        events.append(ev)?;
     }
+    d.set_item("events", events)?;
+    let petals = PyDict::new(py);
+    for p in &s.petals {
+        let e = PyDict::new(py);
+        e.set_item("lift_off_t_s", reached(p.lift_off_t_s))?;
+        e.set_item("free_flight_t_s", reached(p.free_flight_t_s))?;
+        e.set_item("free_flight_x_m", reached(p.free_flight_x_m))?;
+        petals.set_item(&p.body, e)?;
+    }
+    d.set_item("petals", petals)?;
+    for (name, value) in [
+        ("lift_off_first_t_s", s.lift_off_first_t_s),
+        ("lift_off_last_t_s", s.lift_off_last_t_s),
+        ("free_flight_first_t_s", s.free_flight_first_t_s),
+        ("free_flight_last_t_s", s.free_flight_last_t_s),
+        ("free_flight_first_x_m", s.free_flight_first_x_m),
+        ("free_flight_last_x_m", s.free_flight_last_x_m),
+        ("end_t_s", s.end_t_s),
+        ("min_clearance_m", s.min_clearance_m),
+    ] {
+        d.set_item(name, reached(value))?;
+    }
+    let finals = PyDict::new(py);
+    for f in &s.finals {
+        let e = PyDict::new(py);
+        for (name, value) in [
+            ("t_s", f.t_s),
+            ("x_m", f.x_m),
+            ("r_m", f.r_m),
+            ("dr_m", f.dr_m),
+            ("alpha_deg", f.alpha_deg),
+            ("vr_m_s", f.vr_m_s),
+        ] {
+            e.set_item(name, value)?;
+        }
+        finals.set_item(&f.body, e)?;
+    }
+    d.set_item("final", finals)?;
+    let rod = &s.rod;
+    let [vy, vz] = rod.transverse_velocity_m_s;
+    let [wy, wz] = rod.angular_rate_rad_s;
+    for (name, magnitude, y, z) in [
+        (
+            "rod_transverse_velocity_m_s",
+            rod.transverse_speed(),
+            vy,
+            vz,
+        ),
+        ("rod_angular_rate_rad_s", rod.transverse_rate(), wy, wz),
+    ] {
+        let e = PyDict::new(py);
+        e.set_item("magnitude", magnitude)?;
+        e.set_item("Y", y)?;
+        e.set_item("Z", z)?;
+        d.set_item(name, e)?;
+    }
+    d.set_item("rod_jump_angle_rad", rod.jump_angle_rad)?;
     Ok(d)
 }
 
 /// Run a problem given as the case layer's JSON; returns the columns, step
-/// log, events and counts. The GIL is released while the core runs.
+/// log, events, counts and the run's summary. The GIL is released while the core runs.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, problem_json: &str) -> PyResult<Bound<'py, PyDict>> {
-    let text = problem_json.to_owned();
-    let outcome = py
-        .detach(move || sim::simulate_json(&text))
-        .map_err(|e| ProblemError::new_err(e.to_string()))?;
-    outcome_to_dict(py, outcome)
+    let problem =
+        Problem::from_json(problem_json).map_err(|e| ProblemError::new_err(e.to_string()))?;
+    let (outcome, summary) = py.detach(|| {
+        let outcome = sim::simulate(&problem);
+        let summary = summary::of_outcome(&problem, &outcome, &[]);
+        (outcome, summary)
+    });
+    let d = outcome_to_dict(py, outcome)?;
+    d.set_item("summary", summary_to_dict(py, &summary)?)?;
+    Ok(d)
 }
 
 /// Times, row-major states and the evaluation count of an integration.
@@ -237,5 +321,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mass_check, m)?)?;
     m.add_class::<PetalOde>()?;
     m.add("ProblemError", m.py().get_type::<ProblemError>())?;
+    // The one home of the limit, for the case layer's own check.
+    m.add(
+        "MAX_SCOOP_SEGMENTS",
+        sabotsep_core::geometry::MAX_SCOOP_SEGMENTS,
+    )?;
     Ok(())
 }

@@ -20,7 +20,7 @@ OUTPUTS = (
     "rod_transverse_velocity_m_s",
     "rod_jump_angle_rad",
     "rod_angular_rate_rad_s",
-    "free_flight_x_m",
+    "free_flight_last_x_m",
 )
 PERCENTILES = (5.0, 50.0, 95.0)
 LEVEL = 0.95

@@ -22,7 +22,7 @@ pub enum GeometryError {
         half_angle: f64,
         expected: f64,
     },
-    #[error("scoop_angles must hold 1 to 3 segments, got {0}")]
+    #[error("scoop_angles must hold 1 to {max} segments, got {0}", max = super::petal::MAX_SCOOP_SEGMENTS)]
     ScoopSegmentCount(usize),
     #[error("scoop_radii must hold one more entry than scoop_angles ({expected}), got {found}")]
     ScoopRadiiCount { expected: usize, found: usize },

@@ -19,7 +19,7 @@ pub mod spec;
 
 pub use compare::{compare_mass_properties, MassComparison};
 pub use error::GeometryError;
-pub use petal::PetalGeometry;
+pub use petal::{PetalGeometry, MAX_SCOOP_SEGMENTS};
 pub use polygon::Polygon;
 pub use solid::{SolidProperties, SweptSolid};
 pub use spec::{MassPropertiesSource, PetalSpec, SideFaceSpec};

@@ -253,9 +253,13 @@ fn petal_count(
     Ok((n, expected))
 }
 
+/// The most segments a scoop may have (Tables 2–4: THETF1..3, R1..R4); the
+/// case layer and the deck reader read this one limit.
+pub const MAX_SCOOP_SEGMENTS: usize = 3;
+
 /// Validates the segment angles and radii; returns the radii.
 fn scoop_radii<'a>(angles: &[f64], radii: &'a [f64]) -> Result<&'a [f64], GeometryError> {
-    if angles.is_empty() || angles.len() > 3 {
+    if angles.is_empty() || angles.len() > MAX_SCOOP_SEGMENTS {
         return Err(GeometryError::ScoopSegmentCount(angles.len()));
     }
     if radii.len() != angles.len() + 1 {

@@ -9,9 +9,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
 use super::symmetric::{free_scales, output_times};
-use super::trajectory::{
-    rest_to_inertial, EventRecord, Regime, RodDisturbance, RunLog, Sample, Trajectory,
-};
+use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
@@ -773,21 +771,10 @@ pub fn run(p: &Problem) -> Outcome {
     };
     let error = run_phases(p, &mut rec).err();
     let station = p.asymmetric.as_ref().map_or(0.0, |a| a.rod.petal_station);
-    let mut traj = Trajectory::from_bodies(&rec.petals, &rec.rod, station, p.flow.velocity);
-    traj.rod_disturbance = rec.rod.last().map(|s| disturbance(s, p));
+    let traj = Trajectory::from_bodies(&rec.petals, &rec.rod, station, p.flow.velocity);
     Outcome {
         trajectory: traj.with_log(rec.log),
         error,
-    }
-}
-
-fn disturbance(s: &Sample, p: &Problem) -> RodDisturbance {
-    let v = s.state.velocity;
-    let w = s.state.to_inertial(&s.omega);
-    RodDisturbance {
-        transverse_velocity: [v.y, v.z],
-        angular_rate: [w.y, w.z],
-        jump_angle: v.y.hypot(v.z) / p.flow.velocity,
     }
 }
 

@@ -5,6 +5,7 @@ pub mod asymmetric;
 pub mod petal;
 pub mod problem;
 pub mod spec;
+pub mod summary;
 pub mod symmetric;
 pub mod trajectory;
 
@@ -12,7 +13,8 @@ use crate::geometry::{compare_mass_properties, MassComparison};
 
 pub use problem::{Discard, Problem, SimError};
 pub use spec::ProblemSpec;
-pub use trajectory::{Regime, RodDisturbance, Trajectory};
+pub use summary::RunSummary;
+pub use trajectory::{Regime, Trajectory};
 
 /// A simulation's result: everything computed, and the error that stopped it
 /// early, if any (the trajectory then ends where the failure happened).

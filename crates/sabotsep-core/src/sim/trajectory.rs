@@ -105,29 +105,6 @@ pub struct Trajectory {
     pub n_steps: usize,
     pub n_rejected: usize,
     pub n_fevals: usize,
-    /// The rod's motion at the end (asymmetric discard only).
-    pub rod_disturbance: Option<RodDisturbance>,
-}
-
-/// The discard disturbance: the rod's transverse motion at the end of the
-/// run (model.md §7.6), inertial frame N.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RodDisturbance {
-    /// Transverse (Y, Z) velocity of the rod cg, m/s.
-    pub transverse_velocity: [f64; 2],
-    /// Transverse (Y, Z) components of the rod's angular velocity, rad/s.
-    pub angular_rate: [f64; 2],
-    /// |transverse velocity| / V, rad.
-    pub jump_angle: f64,
-}
-
-impl RodDisturbance {
-    pub fn transverse_speed(&self) -> f64 {
-        self.transverse_velocity[0].hypot(self.transverse_velocity[1])
-    }
-    pub fn transverse_rate(&self) -> f64 {
-        self.angular_rate[0].hypot(self.angular_rate[1])
-    }
 }
 
 /// Column names, in order, with their units in the names.
