@@ -14,7 +14,6 @@ from sabotsep.case import CaseError, CaseWarning, load_case
 from sabotsep.cli import main
 from sabotsep.study import CasePatcher, StudyError, grid_design, lhs_design, parse_vary
 from sabotsep.study.montecarlo import monte_carlo_case
-from sabotsep.study.paths import DIRECT
 
 
 def _close(a, b, path=""):
@@ -32,51 +31,71 @@ def _close(a, b, path=""):
         assert a == b, (path, a, b)
 
 
-def _direct_paths(patcher):
-    for field in DIRECT:
-        section, key, _ = DIRECT[field]
-        value = patcher.base[section][key]
+def _patched_paths(patcher):
+    for field, value in patcher.base.si.items():
+        if not patcher.is_patched(field) or value is None:
+            continue
         if isinstance(value, list):
             yield from (f"{field}[{i}]" for i in range(len(value)))
-        elif value is not None:
+        else:
             yield field
 
 
-def test_direct_route_equals_the_case_route_for_every_direct_field():
-    """The fast SI patch and full case re-validation give the same problem."""
+def _both_routes(base, path, patcher):
+    nominal = patcher.nominal(path)
+    unit = patcher.unit_of(path)
+    for value in (nominal * 1.01, nominal * 0.99) if nominal else (3.0,):
+        text = f"{value!r} {unit}" if unit else value
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", CaseWarning)
+                slow = base.with_overrides({path: text}).core_dict()
+            return patcher.problem({path: value}), slow
+        except CaseError:  # e.g. a rod wider than the scoop: try the other side
+            continue
+    return None  # tied to another field (half_angle to count): the core refuses it too
+
+
+@pytest.mark.parametrize("freestream", ["density", "temperature"])
+def test_patched_problem_equals_the_revalidated_case_for_every_numeric_field(freestream):
+    """Patching the SI problem and re-validating the whole case give the same
+    problem, derived quantities included (with a temperature, the pressure
+    also sets the density; without a given a, p and ρ set it)."""
     base = monte_carlo_case(load_case("hvp_009"), "asymmetric")
+    if freestream == "temperature":
+        base = base.with_overrides({"freestream.temperature": "290 K"}).with_overrides(
+            {"freestream.speed_of_sound": None}
+        )
     patcher = CasePatcher(base)
     checked = 0
-    for path in _direct_paths(patcher):
-        if not patcher.is_direct(path):
+    for path in _patched_paths(patcher):
+        routes = _both_routes(base, path, patcher)
+        if routes is None:
+            assert path == "petal.half_angle"
             continue
-        nominal = patcher.nominal(path)
-        unit = patcher.unit_of(path)
-        for value in (nominal * 1.01, nominal * 0.99) if nominal else (3.0,):
-            text = f"{value!r} {unit}" if unit else value
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", CaseWarning)
-                    slow = base.with_overrides({path: text}).core_dict()
-                break
-            except CaseError:  # e.g. a rod wider than the scoop: try the other side
-                continue
-        fast = patcher.problem({path: value})
-        _close(fast, slow, path)
+        _close(*routes, path)
         checked += 1
-    assert checked >= 29
+    assert checked >= 30
 
 
-def test_derived_fields_take_the_case_route():
-    """With a temperature, pressure also sets the density: not a direct field."""
+def test_derived_fields_follow_the_patched_field():
+    """With a temperature, pressure also sets the density."""
     case = load_case("hvp_009").with_overrides(
         {"freestream.temperature": "290 K", "freestream.speed_of_sound": "341.376 m/s"}
     )
     patcher = CasePatcher(case)
-    assert not patcher.is_direct("freestream.pressure")
+    assert patcher.is_patched("freestream.pressure")
     low = patcher.problem({"freestream.pressure": 300.0})["freestream"]
     high = patcher.problem({"freestream.pressure": 600.0})["freestream"]
     assert high["density"] == pytest.approx(2 * low["density"], rel=1e-12)
+
+
+def test_a_patched_value_outside_its_range_is_named():
+    patcher = CasePatcher(load_case("hvp_009"))
+    with pytest.raises(StudyError, match=r"petal.mass: expected a positive mass"):
+        patcher.problem({"petal.mass": -1.0})
+    with pytest.raises(StudyError, match=r"freestream.gamma: expected a number greater than 1"):
+        patcher.problem({"freestream.gamma": 0.9})
 
 
 def test_grid_specs_with_units_and_lists():
@@ -134,10 +153,12 @@ def test_sweep_command_rows_match_single_runs(tmp_path):
                 "initial.pitch_rate": f"{row['initial.pitch_rate']} rad/s",
             },
         )
-        assert single.summary["free_flight_t_s"] == row["free_flight_t_s"]
+        assert single.summary["free_flight_last_t_s"] == row["free_flight_last_t_s"]
         assert single.summary["n_steps"] == row["n_steps"]
-    assert main(["plot", str(out), "--x", "freestream.pressure", "--y", "free_flight_x_m"]) == 0
-    assert (out / "freestream.pressure_vs_free_flight_x_m.png").stat().st_size > 0
+    assert (
+        main(["plot", str(out), "--x", "freestream.pressure", "--y", "free_flight_last_x_m"]) == 0
+    )
+    assert (out / "freestream.pressure_vs_free_flight_last_x_m.png").stat().st_size > 0
     # the same directory again without --resume is refused
     assert main(argv + ["--vary", "initial.pitch_rate=0,200"]) == 2
 

@@ -7,7 +7,7 @@ Each section is a pydantic model; every validation error becomes one
 
 from __future__ import annotations
 
-import json
+import functools
 import math
 import re
 import tomllib
@@ -33,6 +33,12 @@ from pydantic import (
 )
 
 from sabotsep import _core
+from sabotsep.problem import (
+    CaseProblem,
+    QuantityKind,
+    perfect_gas_density,
+    perfect_gas_sound_speed,
+)
 from sabotsep.units import (
     Quantity,
     UnitError,
@@ -87,6 +93,7 @@ def _quantity(kind: str, check: str = "any") -> Any:
         BeforeValidator(lambda v: parse_quantity(v, kind)),
         AfterValidator(in_range),
         PlainSerializer(format_quantity, return_type=str),
+        QuantityKind(kind, check),  # how sabotsep.problem converts and re-checks it
     ]
 
 
@@ -178,7 +185,9 @@ class Freestream(_Section):
             return to_si(self.density, "density")
         assert self.temperature is not None
         r_gas = to_si(self.gas_constant, "specific gas constant")
-        return self.pressure_si() / (r_gas * to_si(self.temperature, "temperature"))
+        return perfect_gas_density(
+            self.pressure_si(), r_gas, to_si(self.temperature, "temperature")
+        )
 
     def temperature_si(self) -> float:
         """T as given, or T = p / (ρ R)."""
@@ -189,7 +198,7 @@ class Freestream(_Section):
 
     def derived_speed_of_sound_si(self) -> float:
         """a = sqrt(γ p / ρ) (perfect gas, §8.3)."""
-        return math.sqrt(self.gamma * self.pressure_si() / self.density_si())
+        return perfect_gas_sound_speed(self.gamma, self.pressure_si(), self.density_si())
 
     def speed_of_sound_si(self) -> float:
         if self.speed_of_sound is not None:
@@ -205,7 +214,7 @@ class SideFace(_Section):
     radial: NonNegativeLength
 
 
-MAX_SCOOP_SEGMENTS = 3
+MAX_SCOOP_SEGMENTS: int = _core.MAX_SCOOP_SEGMENTS  # the core's limit (geometry::petal)
 PETAL_COUNT_TOLERANCE = 1e-6  # π/φo must be this close to an integer
 
 
@@ -569,6 +578,11 @@ class Case(_Section):
 
     def resolved(self) -> Case:
         """Every model choice and solver setting explicit; the preset expanded."""
+        return self.resolved_case
+
+    @functools.cached_property
+    def resolved_case(self) -> Case:
+        """`resolved()`, kept: a case is immutable, so it is resolved once."""
         data = self.to_dict()
         preset = PRESETS[self.models.preset]
         for section in ("models", "solver"):
@@ -591,98 +605,20 @@ class Case(_Section):
                 raise CaseError(err.errors, self.meta.name) from None
         return Case.from_dict(data, self.meta.name)
 
+    @functools.cached_property
+    def core_problem(self) -> CaseProblem:
+        """The SI problem of the resolved case (sabotsep.problem), built once."""
+        return CaseProblem(self.resolved())
+
     def core_dict(self) -> dict[str, Any]:
         """The problem the core reads: SI floats, radians, snake_case (docs/case.md)."""
-        case = self.resolved()
-        fs, petal, ini, sol, models = (
-            case.freestream,
-            case.petal,
-            case.initial,
-            case.solver,
-            case.models,
-        )
-        velocity = to_si(case.projectile.velocity, "velocity")
-        if sol.end_time is not None:
-            end_time = to_si(sol.end_time, "time")
-        else:
-            assert sol.end_distance is not None
-            end_time = to_si(sol.end_distance, "length") / velocity  # x = V t, model.md §1.2
+        return self.core_problem.problem()
 
-        def si_list(values: list[pint.Quantity] | None, kind: str) -> list[float] | None:
-            return None if values is None else [to_si(v, kind) for v in values]
-
-        return {
-            "name": case.meta.name,
-            "projectile": {
-                "velocity": velocity,
-                "rod_radius": to_si(case.projectile.rod_radius, "length"),
-                **{
-                    name: None if value is None else to_si(value, kind)
-                    for name, kind in (
-                        ("rod_mass", "mass"),
-                        ("rod_inertia", "moment of inertia"),
-                        ("rod_axial_inertia", "moment of inertia"),
-                        ("petal_station", "length"),
-                    )
-                    for value in [getattr(case.projectile, name)]
-                },
-            },
-            "freestream": {
-                "pressure": fs.pressure_si(),
-                "density": fs.density_si(),
-                "gamma": fs.gamma,
-                "speed_of_sound": fs.speed_of_sound_si(),
-            },
-            "petal": {
-                "count": petal.petal_count(),
-                "half_angle": petal.half_angle_si(),
-                "scoop_angles": si_list(petal.scoop_angles, "angle"),
-                "scoop_radii": si_list(petal.scoop_radii, "length"),
-                "base_angle": to_si(petal.base_angle, "angle"),
-                "underside_length": to_si(petal.underside_length, "length"),
-                "outer_length": to_si(petal.outer_length, "length"),
-                "mass": to_si(petal.mass, "mass"),
-                "cg_radius": to_si(petal.cg_radius, "length"),
-                "cg_axial": to_si(petal.cg_axial, "length"),
-                "ixx": to_si(petal.ixx, "moment of inertia"),
-                "iyy": to_si(petal.iyy, "moment of inertia"),
-                "izz": to_si(petal.izz, "moment of inertia"),
-                "iyz": to_si(petal.iyz, "moment of inertia"),
-                "pivot_offset": to_si(petal.pivot_offset, "length"),
-                "zsep": to_si(petal.zsep, "length"),
-                "side_faces": [
-                    {
-                        "area": to_si(face.area, "area"),
-                        "axial": to_si(face.axial, "length"),
-                        "radial": to_si(face.radial, "length"),
-                    }
-                    for face in petal.side_faces
-                ],
-                "profile": None
-                if petal.profile is None
-                else [[to_si(r, "length"), to_si(z, "length")] for r, z in petal.profile],
-                "density": None if petal.density is None else to_si(petal.density, "density"),
-                "mass_properties": petal.mass_properties,
-            },
-            "initial": {
-                "pitch_rate": to_si(ini.pitch_rate, "angular velocity"),
-                "spin": to_si(petal.spin, "angular velocity"),
-                "release_delay": si_list(ini.release_delay, "time"),
-                "pitch_rates": si_list(ini.pitch_rates, "angular velocity"),
-            },
-            "solver": {
-                "method": sol.method,
-                "controller": sol.controller,
-                "propagate": sol.propagate,
-                "rtol": sol.rtol,
-                "atol": sol.atol,
-                "first_step": to_si(sol.first_step, "time"),
-                "max_step": to_si(sol.max_step, "time"),
-                "output_interval": to_si(sol.output_interval, "time"),
-                "end_time": end_time,
-                "max_steps": sol.max_steps,
-            },
-            "models": {
+    def core_models(self) -> dict[str, Any]:
+        """The problem's model choices (of a resolved case)."""
+        models = self.models
+        return (
+            {
                 key: getattr(models, key)
                 for key in (
                     "scoop_geometry",
@@ -696,14 +632,13 @@ class Case(_Section):
             }
             # unset, the attitude form follows the discard (it stays unset when
             # resolved, so a resolved case can still change its discard)
-            | {"attitude": models.attitude or default_attitude(case.simulation.discard)}
+            | {"attitude": models.attitude or default_attitude(self.simulation.discard)}
             # the core's default is "paper"; sent only when another is chosen
-            | ({} if models.interaction == "paper" else {"interaction": models.interaction}),
-            "simulation": {"discard": case.simulation.discard},
-        }
+            | ({} if models.interaction == "paper" else {"interaction": models.interaction})
+        )
 
     def to_core_json(self) -> str:
-        return json.dumps(self.core_dict())
+        return self.core_problem.problem_json()
 
 
 # ---------------------------------------------------------------- loading cases
@@ -735,23 +670,67 @@ def list_cases() -> list[tuple[str, str]]:
     return out
 
 
-def load_case(name_or_path: str | Path) -> Case:
-    """A built-in case by name (`hvp_009`) or a case file by path."""
+def load_case(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> Case:
+    """A built-in case by name (`hvp_009`) or a case file by path, with
+    `overrides` (dotted path -> value, as `with_overrides`) applied to the
+    file's data before it is validated, so that they can repair it. A case
+    is immutable: the same file loads to the same, shared `Case`."""
     text_name = str(name_or_path)
     path = Path(text_name)
     if path.suffix == ".toml" or path.exists():
         try:
-            text = path.read_text(encoding="utf-8")
+            stat = path.stat()
         except OSError as err:
             raise CaseError([("", f"cannot read {text_name!r}: {err.strerror}")]) from None
-        return Case.from_toml(text, path.name)
-    entry = _builtin_dir() / f"{text_name}.toml"
-    if not entry.is_file():
-        known = ", ".join(builtin_names())
-        raise CaseError(
-            [("", f"unknown case {text_name!r}: not a .toml file and not a built-in ({known})")]
-        )
-    return Case.from_toml(entry.read_text(encoding="utf-8"), text_name)
+        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        source: tuple[Any, str] = (lambda: _read_text(path, text_name), path.name)
+    else:
+        entry = _builtin_dir() / f"{text_name}.toml"
+        if not entry.is_file():
+            known = ", ".join(builtin_names())
+            raise CaseError(
+                [("", f"unknown case {text_name!r}: not a .toml file and not a built-in ({known})")]
+            )
+        key = ("builtin", text_name)
+        source = (lambda: entry.read_text(encoding="utf-8"), text_name)
+    if overrides:
+        return _validated(*source, overrides)
+    if key not in _LOADED:
+        if len(_LOADED) >= _LOADED_MAX:
+            _LOADED.pop(next(iter(_LOADED)))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            case = _validated(*source, {})
+        _LOADED[key] = (case, [(w.message, w.category) for w in caught])
+    case, said = _LOADED[key]
+    for message, category in said:  # each load warns as the first did
+        warnings.warn(message, category, stacklevel=2)
+    return case
+
+
+_LOADED: dict[tuple[Any, ...], tuple[Case, list[tuple[Any, Any]]]] = {}
+_LOADED_MAX = 64
+
+
+def _read_text(path: Path, shown: str) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise CaseError([("", f"cannot read {shown!r}: {err.strerror}")]) from None
+
+
+def _validated(read: Any, origin: str, overrides: Mapping[str, Any]) -> Case:
+    text = read()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise CaseError([("", f"not valid TOML: {err}")], origin) from None
+    for field, value in overrides.items():
+        try:
+            _set_path(data, field, _override_value(value))
+        except CaseError as err:
+            raise CaseError(err.errors, origin) from None
+    return Case.from_dict(data, origin)
 
 
 # -------------------------------------------------------------------- overrides

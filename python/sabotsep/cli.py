@@ -19,9 +19,6 @@ EXIT_OK = 0
 EXIT_RUN_FAILED = 1  # the integration stopped with an error
 EXIT_BAD_INPUT = 2  # bad case, bad --set, bad arguments (argparse also uses 2)
 
-# A body is in free flight when its regime name contains one of these.
-FREE_FLIGHT_REGIMES = ("free", "newtonian")
-
 
 class UsageError(ValueError):
     """A command-line argument that cannot be used."""
@@ -274,13 +271,13 @@ def parse_overrides(items: list[str]) -> dict[str, str]:
 
 
 def prepare_case(args: argparse.Namespace) -> Case:
-    """The case named on the command line, with --preset and --set applied."""
-    case = load_case(args.case)
+    """The case named on the command line, with --preset and --set applied
+    before it is validated (so that --set can repair a file)."""
     overrides: dict[str, Any] = {}
     if args.preset is not None:
         overrides["models.preset"] = args.preset
     overrides.update(parse_overrides(args.overrides))
-    return case.with_overrides(overrides) if overrides else case
+    return load_case(args.case, overrides)
 
 
 def simulate_function() -> Callable[[Case], SimulationResult]:
@@ -375,25 +372,23 @@ def command_report(args: argparse.Namespace) -> int:
 
 
 def run_summary(result: SimulationResult, case: Case) -> str:
-    """Steps taken, where free flight began, final r and α per body."""
+    """Steps taken, where each petal reached free flight, final r and α per
+    body: all read from the run's summary (docs/model.md §7.5.1)."""
+    summary = result.summary
     lines = [f"case {case.meta.name} (preset {case.models.preset}, {case.solver.method})"]
-    steps = result.summary.get("steps")
-    if steps is None and "accepted" in result.step_log:
-        steps = int(result.step_log["accepted"].astype(bool).sum())
-    lines.append(f"steps: {steps if steps is not None else 'unknown'}")
-    for name in result.bodies:
-        track = result.body(name)
-        final = track.iloc[-1]
-        pattern = "|".join(FREE_FLIGHT_REGIMES)
-        free = track[track["regime"].str.contains(pattern, case=False)]
-        where = (
-            f"free flight from x = {free['x_m'].iloc[0]:.4g} m (t = "
-            f"{1e3 * free['t_s'].iloc[0]:.4g} ms)"
-            if not free.empty
-            else "no free flight"
-        )
+    lines.append(f"steps: {summary.get('n_steps', 'unknown')}")
+    petals = summary.get("petals", {})
+    for name, final in summary.get("final", {}).items():
+        where = ""
+        if name in petals:
+            t, x = petals[name]["free_flight_t_s"], petals[name]["free_flight_x_m"]
+            where = (
+                f"free flight from x = {x:.4g} m (t = {1e3 * t:.4g} ms); "
+                if t is not None
+                else "no free flight; "
+            )
         lines.append(
-            f"  {name}: {where}; final r = {1e3 * final['r_m']:.4g} mm, "
+            f"  {name}: {where}final r = {1e3 * final['r_m']:.4g} mm, "
             f"alpha = {final['alpha_deg']:.4g} deg at x = {final['x_m']:.4g} m"
         )
     check = result.summary.get("mass_properties_check")

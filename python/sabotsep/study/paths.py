@@ -1,16 +1,15 @@
 """Case fields by path, and problems with some of them changed.
 
-A study changes a few fields of one case many times. Re-validating the whole
-case per run costs ~50 ms (pydantic + pint), far more than a trajectory, so a
-field whose core value is a plain unit conversion of the case value is written
-straight into the core problem (SI); every other field goes through
-`Case.with_overrides`, which is always right. tests/test_sweep.py checks that
-both routes give the same problem for every direct field.
+A study changes a few fields of one case many times. A numeric field is
+patched into the case's SI problem (`sabotsep.problem.CaseProblem.patched`:
+its value converted, checked against the field's range, the derived
+quantities assembled again); any other field (a model choice, a side face)
+goes through `Case.with_overrides`. Both build the problem through the one
+mapping of `sabotsep.problem`.
 """
 
 from __future__ import annotations
 
-import copy
 import json
 import re
 import warnings
@@ -20,44 +19,11 @@ from typing import Any
 import pint
 
 from sabotsep.case import Case, CaseError, CaseWarning
+from sabotsep.problem import ProblemPatchError
 from sabotsep.units import Quantity, to_si
 
 # The issue's spelling of the scoop lists, accepted as well.
 ALIASES = {"petal.scoop.angles": "petal.scoop_angles", "petal.scoop.radii": "petal.scoop_radii"}
-
-# case field -> (core section, core key, unit kind or None for a pure number)
-DIRECT: dict[str, tuple[str, str, str | None]] = {
-    "projectile.velocity": ("projectile", "velocity", "velocity"),
-    "projectile.rod_radius": ("projectile", "rod_radius", "length"),
-    "projectile.rod_mass": ("projectile", "rod_mass", "mass"),
-    "projectile.rod_inertia": ("projectile", "rod_inertia", "moment of inertia"),
-    "projectile.rod_axial_inertia": ("projectile", "rod_axial_inertia", "moment of inertia"),
-    "projectile.petal_station": ("projectile", "petal_station", "length"),
-    "freestream.pressure": ("freestream", "pressure", "pressure"),
-    "freestream.density": ("freestream", "density", "density"),
-    "freestream.gamma": ("freestream", "gamma", None),
-    "freestream.speed_of_sound": ("freestream", "speed_of_sound", "velocity"),
-    "petal.scoop_angles": ("petal", "scoop_angles", "angle"),
-    "petal.scoop_radii": ("petal", "scoop_radii", "length"),
-    "petal.base_angle": ("petal", "base_angle", "angle"),
-    "petal.underside_length": ("petal", "underside_length", "length"),
-    "petal.outer_length": ("petal", "outer_length", "length"),
-    "petal.mass": ("petal", "mass", "mass"),
-    "petal.cg_radius": ("petal", "cg_radius", "length"),
-    "petal.cg_axial": ("petal", "cg_axial", "length"),
-    "petal.ixx": ("petal", "ixx", "moment of inertia"),
-    "petal.iyy": ("petal", "iyy", "moment of inertia"),
-    "petal.izz": ("petal", "izz", "moment of inertia"),
-    "petal.iyz": ("petal", "iyz", "moment of inertia"),
-    "petal.pivot_offset": ("petal", "pivot_offset", "length"),
-    "petal.zsep": ("petal", "zsep", "length"),
-    "petal.spin": ("initial", "spin", "angular velocity"),
-    "initial.pitch_rate": ("initial", "pitch_rate", "angular velocity"),
-    "initial.release_delay": ("initial", "release_delay", "time"),
-    "initial.pitch_rates": ("initial", "pitch_rates", "angular velocity"),
-    "solver.rtol": ("solver", "rtol", None),
-    "solver.atol": ("solver", "atol", None),
-}
 
 _INDEX = re.compile(r"^(.*?)\[(\d+)\]$")
 
@@ -104,8 +70,10 @@ class CasePatcher:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", CaseWarning)
             self.case = case.resolved()
-            self.base = self.case.core_dict()
+            self.base = self.case.core_problem
         self._units: dict[str, str] = {}
+        # (scale, offset) from a value in `unit_of(path)` to SI, per field
+        self._to_si: dict[str, tuple[float, float]] = {}
 
     def unit_of(self, path: str) -> str:
         path = canonical(path)
@@ -128,25 +96,33 @@ class CasePatcher:
         unit = self.unit_of(path)
         return Quantity(value, unit) if unit else value
 
-    def is_direct(self, path: str) -> bool:
-        """True when the field's core value is its value in SI and nothing else
-        in the problem is derived from it."""
+    def is_patched(self, path: str) -> bool:
+        """True when the field is patched into the SI problem (a numeric field),
+        False when it goes through `Case.with_overrides`."""
         field, _ = split_index(canonical(path))
-        if field not in DIRECT:
-            return False
-        fs = self.case.freestream
-        if field.startswith("freestream."):
-            # with a temperature the density, without a given a∞ the speed of
-            # sound are derived from p, ρ, γ
-            return fs.density is not None and fs.speed_of_sound is not None
-        if field == "projectile.velocity":
-            return self.case.solver.end_time is not None  # else end time = distance / V
-        return True
+        return self.base.patchable(field)
+
+    def si_value(self, path: str, value: float) -> float:
+        """The value (in `unit_of(path)`) in SI: affine in the value, the two
+        coefficients from the unit registry once per field."""
+        if path not in self._to_si:
+            field, _ = split_index(canonical(path))
+            check = self.base.checks[field]
+            unit = self.unit_of(path)
+            if not unit:
+                self._to_si[path] = (1.0, 0.0)
+            else:
+                kind = getattr(check, "kind", None)
+                zero = to_si(Quantity(0.0, unit), kind) if kind else 0.0
+                one = to_si(Quantity(1.0, unit), kind) if kind else 1.0
+                self._to_si[path] = (one - zero, zero)
+        scale, offset = self._to_si[path]
+        return offset + scale * float(value)
 
     def validate(self, rows: list[Mapping[str, float]]) -> None:
         """Put each varied field's least and greatest value through the case's
-        own validation (the direct route skips it); cross-field limits between
-        two varied fields are left to the core's checks."""
+        whole validation once (each run re-checks only its fields' ranges);
+        cross-field limits between two varied fields are the core's checks."""
         paths = dict.fromkeys(p for row in rows for p in row)
         for path in paths:
             values = [row[path] for row in rows if path in row]
@@ -162,30 +138,22 @@ class CasePatcher:
 
     def problem(self, values: Mapping[str, float]) -> dict[str, Any]:
         """The core problem (SI dict) with the fields set to the values."""
-        direct = {p: v for p, v in values.items() if self.is_direct(p)}
-        slow = {p: v for p, v in values.items() if not self.is_direct(p)}
+        patched = {p: v for p, v in values.items() if self.is_patched(p)}
+        slow = {p: v for p, v in values.items() if not self.is_patched(p)}
+        base = self.base
         if slow:
             overrides = {canonical(p): _as_text(self.quantity(p, v)) for p, v in slow.items()}
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", CaseWarning)
-                    problem = self.case.with_overrides(overrides).core_dict()
+                    base = self.case.with_overrides(overrides).core_problem
             except CaseError as err:
                 raise StudyError(str(err)) from None
-        else:
-            problem = copy.deepcopy(self.base)
-        for path, value in direct.items():
-            field, index = split_index(canonical(path))
-            section, key, kind = DIRECT[field]
-            si = float(value) if kind is None else to_si(self.quantity(path, value), kind)
-            if index is None:
-                problem[section][key] = si
-            else:
-                target = problem[section][key]
-                if target is None or index >= len(target):
-                    raise StudyError(f"{path}: index out of range for the case's list")
-                target[index] = si
-        return problem
+        changes = {split_index(canonical(p)): self.si_value(p, v) for p, v in patched.items()}
+        try:
+            return base.patched(changes)
+        except ProblemPatchError as err:
+            raise StudyError(str(err)) from None
 
     def problem_json(self, values: Mapping[str, float]) -> str:
         return json.dumps(self.problem(values))
