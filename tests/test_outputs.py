@@ -162,6 +162,20 @@ def test_trajectory_and_steps_csv_round_trip(tmp_path):
     assert len(steps) == N_TIMES and steps["accepted"].dtype == bool
 
 
+def test_csv_is_what_pandas_writes(tmp_path):
+    """The CSV writer (no pandas import on `sabotsep run`) against pandas'
+    own to_csv, byte for byte, NaN and text columns included."""
+    result = fake_result()
+    result.columns["dr_m"][3] = np.nan
+    result.columns["x_m"][4] = -0.0
+    result.write_csv(tmp_path / "ours.csv")
+    result.to_pandas().to_csv(tmp_path / "pandas.csv", index=False)
+    assert (tmp_path / "ours.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
+    result.write_step_log_csv(tmp_path / "steps.csv")
+    result.step_log_frame().to_csv(tmp_path / "steps_pandas.csv", index=False)
+    assert (tmp_path / "steps.csv").read_bytes() == (tmp_path / "steps_pandas.csv").read_bytes()
+
+
 def test_case_toml_is_the_resolved_case_and_reloads(tmp_path):
     case = load_case("hvp_009").with_overrides({"models.preset": "original"})
     paths = write_run(fake_result(), case, tmp_path)

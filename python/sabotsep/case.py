@@ -18,7 +18,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import pint
 import tomli_w
 from pydantic import (
     AfterValidator,
@@ -45,6 +44,7 @@ from sabotsep.units import (
     display_quantity,
     format_quantity,
     parse_quantity,
+    pint,
     to_si,
 )
 
@@ -647,6 +647,7 @@ CASES_PACKAGE = "sabotsep"
 CASES_DIR = "cases"
 
 
+@functools.cache
 def _builtin_dir() -> Any:
     return resources.files(CASES_PACKAGE) / CASES_DIR
 

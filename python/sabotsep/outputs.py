@@ -29,8 +29,8 @@ def write_run(
     out.mkdir(parents=True, exist_ok=True)
     resolved = case.resolved()
     paths = {name: out / name for name in (TRAJECTORY_CSV, STEPS_CSV, SUMMARY_JSON, CASE_TOML)}
-    result.to_pandas().to_csv(paths[TRAJECTORY_CSV], index=False)
-    result.step_log_frame().to_csv(paths[STEPS_CSV], index=False)
+    result.write_csv(paths[TRAJECTORY_CSV])
+    result.write_step_log_csv(paths[STEPS_CSV])
     header = f"# The resolved case of this run (sabotsep {__version__}): rerun it with\n"
     header += f"# sabotsep run {CASE_TOML}\n\n"
     paths[CASE_TOML].write_text(header + resolved.to_toml(), encoding="utf-8")

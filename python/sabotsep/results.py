@@ -6,12 +6,16 @@ unit in their name (model.md §1.1: `r_m`, `alpha_deg`, `t_s`).
 
 from __future__ import annotations
 
+import csv
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 REQUIRED_COLUMNS = ("body", "t_s", "x_m", "r_m", "dr_m", "alpha_deg", "regime")
 STEP_LOG_COLUMNS = ("t_s", "dt_s", "error", "accepted")
@@ -43,9 +47,13 @@ class SimulationResult:
 
     @classmethod
     def from_core(cls, data: Mapping[str, Any]) -> SimulationResult:
-        """Build from the core's dict: columns, step_log, summary, error."""
+        """Build from the core's dict: columns (text columns given as codes
+        into `text_columns`), step_log, summary, error."""
+        columns = dict(data["columns"])
+        for name, names in (data.get("text_columns") or {}).items():
+            columns[name] = np.asarray(names, dtype=str)[np.asarray(columns[name])]
         return cls(
-            columns=dict(data["columns"]),
+            columns=columns,
             step_log=dict(data.get("step_log") or {}),
             summary=dict(data.get("summary") or {}),
             error=data.get("error"),
@@ -64,10 +72,24 @@ class SimulationResult:
 
     def to_pandas(self) -> pd.DataFrame:
         """The long trajectory table."""
+        import pandas as pd  # only when a table is asked for (import cost)
+
         return pd.DataFrame(self.columns)
 
     def step_log_frame(self) -> pd.DataFrame:
+        import pandas as pd
+
         return pd.DataFrame(self.step_log, columns=list(self.step_log) or list(STEP_LOG_COLUMNS))
+
+    def write_csv(self, path: str | Path) -> None:
+        """The long trajectory table as CSV, as `to_pandas().to_csv(path,
+        index=False)` writes it, without importing pandas."""
+        write_columns_csv(self.columns, path)
+
+    def write_step_log_csv(self, path: str | Path) -> None:
+        """The step log as CSV (as `step_log_frame().to_csv(index=False)`)."""
+        log = self.step_log or {name: np.array([]) for name in STEP_LOG_COLUMNS}
+        write_columns_csv(log, path)
 
     def body(self, name: str) -> pd.DataFrame:
         """The rows of one body, in time order."""
@@ -98,7 +120,24 @@ class SimulationResult:
                 else:
                     row[column] = values[before]
             rows.append(row)
+        import pandas as pd
+
         return pd.DataFrame(rows, columns=list(self.columns))
+
+
+def write_columns_csv(columns: Mapping[str, np.ndarray], path: str | Path) -> None:
+    """Equal-length columns as CSV in pandas' default form: a header, no
+    index, floats by repr, NaN as an empty cell."""
+
+    def cells(values: np.ndarray) -> list[Any]:
+        if values.dtype.kind == "f":
+            return ["" if v != v else v for v in values.tolist()]
+        return values.tolist()
+
+    with open(path, "w", newline="", encoding="utf-8") as out:
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(list(columns))
+        writer.writerows(zip(*(cells(np.asarray(v)) for v in columns.values()), strict=True))
 
 
 def _as_arrays(columns: Mapping[str, Any], what: str) -> dict[str, np.ndarray]:

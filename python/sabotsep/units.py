@@ -9,11 +9,36 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from dataclasses import dataclass
 
-import pint
+# pint imports dask at its own import when dask is installed (for dask arrays
+# of quantities, which sabotsep never makes), doubling the cost of every short
+# command. While dask is not yet imported, pint is shown it as absent
+# (`find_spec` reads a None entry in sys.modules as "not installed"); dask
+# stays importable for the study executors afterwards. Modules that need
+# pint import it from here, so that this runs first.
+if "dask" in sys.modules:
+    import pint
+else:
+    sys.modules["dask"] = None  # type: ignore[assignment]
+    try:
+        import pint
+    finally:
+        del sys.modules["dask"]
 
-ureg = pint.UnitRegistry()
+
+def _registry() -> pint.UnitRegistry:
+    """pint's default units. Parsing its definitions file is most of the cost
+    of a short command (~0.3 s), so the parsed form is kept in pint's own
+    user cache; where that cannot be written the registry is built afresh."""
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except OSError:
+        return pint.UnitRegistry()
+
+
+ureg = _registry()
 Quantity = ureg.Quantity
 
 

@@ -3,7 +3,7 @@
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyList};
 use sabotsep_core::integrate::{self, OdeSystem};
 use sabotsep_core::sim::symmetric::{free_scales, rest_state, solve_plain, FreePhase};
 use sabotsep_core::sim::{self, summary, Outcome, Problem, Regime, RunSummary};
@@ -19,35 +19,35 @@ fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
 }
 
-/// A list of names that repeat in runs (a column of long-format rows): one
-/// Python string per run, shared by its rows.
-fn repeated_names<'a, 'py>(
-    py: Python<'py>,
-    names: impl Iterator<Item = &'a str>,
-) -> PyResult<Bound<'py, PyList>> {
-    let mut last: Option<(&str, Bound<'py, PyString>)> = None;
-    let items: Vec<Bound<'py, PyString>> = names
-        .map(|name| match &last {
-            Some((prev, obj)) if *prev == name => obj.clone(),
-            _ => {
-                let obj = PyString::new(py, name);
-                last = Some((name, obj.clone()));
-                obj
-            }
+/// A text column as codes into its list of names (first appearance order):
+/// Python turns it into a string array in one indexing step, instead of one
+/// string object per row.
+fn coded<'a>(names: impl Iterator<Item = &'a str>) -> (Vec<&'a str>, Vec<i64>) {
+    let mut table: Vec<&str> = Vec::new();
+    let codes = names
+        .map(|name| {
+            let at = table.iter().position(|&n| n == name).unwrap_or_else(|| {
+                table.push(name);
+                table.len() - 1
+            });
+            at as i64
         })
         .collect();
-    PyList::new(py, items)
+    (table, codes)
 }
 
 fn outcome_to_dict<'py>(py: Python<'py>, out: Outcome) -> PyResult<Bound<'py, PyDict>> {
     let tr = out.trajectory;
     let d = PyDict::new(py);
     let cols = PyDict::new(py);
-    cols.set_item(
-        "body",
-        repeated_names(py, tr.body.iter().map(|&b| tr.bodies[b].as_str()))?,
-    )?;
-    cols.set_item("regime", repeated_names(py, tr.regime.iter().copied())?)?;
+    let text = PyDict::new(py);
+    let body = tr.body.iter().map(|&b| b as i64).collect::<Vec<_>>();
+    cols.set_item("body", body.into_pyarray(py))?;
+    text.set_item("body", PyList::new(py, &tr.bodies)?)?;
+    let (regimes, codes) = coded(tr.regime.iter().copied());
+    cols.set_item("regime", codes.into_pyarray(py))?;
+    text.set_item("regime", PyList::new(py, regimes)?)?;
+    d.set_item("text_columns", text)?;
     for (name, values) in tr.columns {
         cols.set_item(name, array(py, values))?;
     }
@@ -173,8 +173,9 @@ pub fn summary_to_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'
     Ok(d)
 }
 
-/// Run a problem given as the case layer's JSON; returns the columns, step
-/// log, events, counts and the run's summary. The GIL is released while the core runs.
+/// Run a problem given as the case layer's JSON; returns the columns (the
+/// text columns `body` and `regime` as codes into `text_columns`), step log,
+/// events, counts and the run's summary. The GIL is released while the core runs.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, problem_json: &str) -> PyResult<Bound<'py, PyDict>> {
     let problem =
