@@ -13,6 +13,7 @@ import re
 import tomllib
 import typing
 import warnings
+import weakref
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -578,6 +579,8 @@ class Case(_Section):
 
     def resolved(self) -> Case:
         """Every model choice and solver setting explicit; the preset expanded."""
+        if _RESOLVED.get(id(self)) is self:  # resolving again gives an equal case
+            return self
         return self.resolved_case
 
     @functools.cached_property
@@ -592,7 +595,9 @@ class Case(_Section):
         petal.setdefault("count", self.petal.petal_count())
         half_angle = Quantity(math.degrees(self.petal.half_angle_si()), "deg")
         petal.setdefault("half_angle", format_quantity(half_angle))
-        return Case.from_dict(data, self.meta.name)
+        out = Case.from_dict(data, self.meta.name)
+        _RESOLVED[id(out)] = out
+        return out
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> Case:
         """A new case with fields replaced by dotted path, re-validated:
@@ -639,6 +644,11 @@ class Case(_Section):
 
     def to_core_json(self) -> str:
         return self.core_problem.problem_json()
+
+
+# Cases that are the result of `resolved()` (by id, held weakly): resolving
+# one again gives an equal case, so it is not validated again.
+_RESOLVED: weakref.WeakValueDictionary[int, Case] = weakref.WeakValueDictionary()
 
 
 # ---------------------------------------------------------------- loading cases

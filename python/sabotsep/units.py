@@ -7,6 +7,7 @@ needed is an error, and so is a unit of the wrong kind.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 import sys
@@ -100,12 +101,12 @@ def parse_quantity(value: object, kind: str) -> pint.Quantity:
         if not unit:
             raise UnitError(f"{bare} {value!r}")
         try:
-            quantity = Quantity(float(number), ureg.parse_units(unit))
+            quantity = Quantity(float(number), _units(unit))
         except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError) as err:
             raise UnitError(f"{expected}, got {value!r} (unknown unit {unit!r})") from err
         except Exception as err:  # pint raises assorted errors on malformed units
             raise UnitError(f"{expected}, got {value!r} ({err})") from err
-    if not quantity.is_compatible_with(spec.si):
+    if not quantity.is_compatible_with(_units(spec.si)):
         raise UnitError(f"{expected}, got {value!r}")
     if kind in ("angle", "angular velocity") and not _has_angle_unit(quantity):
         raise UnitError(f"{expected}, got {value!r} (an angle needs an angle unit)")
@@ -123,9 +124,29 @@ def _has_angle_unit(quantity: pint.Quantity) -> bool:
     return any(word in str(quantity.units) for word in ANGLE_UNIT_WORDS)
 
 
+@functools.cache
+def _units(text: str) -> pint.Unit:
+    """A unit string parsed once (a case repeats a few units many times)."""
+    return ureg.parse_units(text)
+
+
+@functools.cache
+def _si_factor(units: pint.Unit, kind: str) -> float | None:
+    """The factor taking a value in `units` to the SI unit of `kind`, or
+    None for a unit with an offset (°C, °F), which pint converts itself."""
+    si = _units(KINDS[kind].si)
+    if Quantity(0.0, units).to(si).magnitude != 0.0:
+        return None
+    return float(Quantity(1.0, units).to(si).magnitude)
+
+
 def to_si(quantity: pint.Quantity, kind: str) -> float:
-    """The magnitude of `quantity` in the SI unit of `kind` (radians for angles)."""
-    return float(quantity.to(KINDS[kind].si).magnitude)
+    """The magnitude of `quantity` in the SI unit of `kind` (radians for angles).
+    pint multiplies by the same factor; it is looked up once per unit."""
+    factor = _si_factor(quantity.units, kind)
+    if factor is None:
+        return float(quantity.to(_units(KINDS[kind].si)).magnitude)
+    return float(quantity.magnitude) * factor
 
 
 def format_quantity(quantity: pint.Quantity) -> str:
