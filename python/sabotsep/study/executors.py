@@ -7,7 +7,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import (
+    FIRST_COMPLETED,
+    Future,
+    ProcessPoolExecutor,
+    ThreadPoolExecutor,
+    wait,
+)
 from typing import Any
 
 Chunk = tuple[int, list[str]]
@@ -34,8 +40,16 @@ class ThreadExecutor:
         self.threads = threads
 
     def run(self, chunks: Iterable[Chunk], stations_m: list[float], on_done: OnDone) -> None:
-        for cid, problems in chunks:
-            on_done(cid, run_chunk(problems, stations_m, self.threads))
+        # The next chunk's problems are built while the core runs this one
+        # (it releases the GIL): building them is a fifth of a symmetric
+        # run's cost, which would otherwise be added to it.
+        it = iter(chunks)
+        with ThreadPoolExecutor(max_workers=1) as ahead:
+            upcoming = ahead.submit(next, it, None)
+            while (chunk := upcoming.result()) is not None:
+                upcoming = ahead.submit(next, it, None)
+                cid, problems = chunk
+                on_done(cid, run_chunk(problems, stations_m, self.threads))
 
     def close(self) -> None:
         pass
