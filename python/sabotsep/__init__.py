@@ -8,6 +8,8 @@ are imported when first used, so that ``import sabotsep`` stays cheap.
 from __future__ import annotations
 
 import importlib
+import sys
+import types
 from typing import TYPE_CHECKING, Any
 
 from sabotsep._core import DetachedShockError as DetachedShockError
@@ -35,12 +37,30 @@ def __getattr__(name: str) -> Any:
     if module is None:
         raise AttributeError(f"module 'sabotsep' has no attribute {name!r}")
     value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
+    if name != "analytic":  # (kept by _Package)
+        globals()[name] = value
     return value
 
 
 def __dir__() -> list[str]:
     return sorted([*globals(), *_LAZY])
+
+
+class _Package(types.ModuleType):
+    """`sabotsep.analytic` is the function, though a submodule of the same
+    name exists: importing a submodule sets it as the package's attribute,
+    which this data descriptor (found before the instance's dict) keeps off."""
+
+    @property
+    def analytic(self) -> Any:
+        return __getattr__("analytic")
+
+    @analytic.setter
+    def analytic(self, value: Any) -> None:
+        pass  # the import system setting the submodule
+
+
+sys.modules[__name__].__class__ = _Package
 
 
 __all__ = [

@@ -11,10 +11,16 @@ use sabotsep_core::dynamics::state::BodyState;
 use sabotsep_core::integrate::OdeSystem;
 use sabotsep_core::sim::asymmetric::{initial_state, AsymmetricSystem, Hold, PetalMode};
 use sabotsep_core::sim::spec::*;
+use sabotsep_core::sim::summary::{summarise, RodSummary};
 use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::sim::{simulate, Problem, Regime, Trajectory};
 
 use geometry_common::FT;
+
+/// The rod's disturbance at the end of a run, from the run's summary.
+fn rod_at_end(spec: &ProblemSpec, tr: &Trajectory) -> RodSummary {
+    summarise(&Problem::from_spec(spec).unwrap(), tr, &[]).rod
+}
 
 const TUNGSTEN: f64 = 17_600.0;
 const ROD_LENGTH: f64 = 0.1;
@@ -141,9 +147,7 @@ fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
     println!("largest relative difference in r, α: {worst:e}");
     // The rod stays on its path: transverse velocity at round-off against
     // the petals' radial speeds (~10 m/s).
-    let d = asym
-        .rod_disturbance
-        .expect("asymmetric run reports the rod");
+    let d = rod_at_end(&asym_spec, &asym);
     println!("rod disturbance {d:?}");
     assert!(
         d.transverse_speed() < 1e-9,
@@ -283,14 +287,14 @@ fn a_delayed_petal_pushes_the_rod_towards_itself() {
     let (y_rel, z_rel) = (at(&vy, delay), at(&vz, delay));
     println!("rod velocity at release: Y {y_rel:e}, Z {z_rel:e} m/s");
     let events: Vec<_> = tr.events.iter().map(|e| (e.name.clone(), e.t)).collect();
-    println!("events {events:?}; end {:?}", tr.rod_disturbance);
+    let d = rod_at_end(&spec, &tr);
+    println!("events {events:?}; end {d:?}");
     assert!(z_rel > 1e-3, "rod v_Z at release {z_rel}");
     assert!(y_rel.abs() < 1e-9 * z_rel, "rod v_Y at release {y_rel}");
     assert!(events
         .iter()
         .any(|(n, t)| n == "release:petal2" && (t - delay).abs() < 1e-12));
-    let d = tr.rod_disturbance.unwrap();
-    assert!(d.transverse_velocity[1] > 0.0 && d.jump_angle > 0.0);
+    assert!(d.transverse_velocity_m_s[1] > 0.0 && d.jump_angle_rad > 0.0);
 }
 
 #[test]
