@@ -53,11 +53,15 @@ class _Package(types.ModuleType):
 
     @property
     def analytic(self) -> Any:
-        return __getattr__("analytic")
+        return _SET.get("analytic") or __getattr__("analytic")
 
     @analytic.setter
     def analytic(self, value: Any) -> None:
-        pass  # the import system setting the submodule
+        if not (isinstance(value, types.ModuleType) and value.__name__ == "sabotsep.analytic"):
+            _SET["analytic"] = value  # set by a user (or a test), not by the import
+
+
+_SET: dict[str, Any] = {}
 
 
 sys.modules[__name__].__class__ = _Package
