@@ -108,7 +108,8 @@ def main() -> None:
         run = wall([*cli, "run", "hvp_009", "--out", f"{tmp}/r"], 5)
         rows.append(("sabotsep run hvp_009", run, TARGETS["run"], ""))
         samples = 1_000 if args.quick else 10_000
-        argv = [*cli, "montecarlo", "hvp_009", "--samples", str(samples), "--out", f"{tmp}/mc"]
+        argv = [*cli, "montecarlo", "hvp_009", "--samples", str(samples), "--seed", "1"]
+        argv += ["--out", f"{tmp}/mc"]
         seconds = wall(argv, 1) * 10_000 / samples
         note = "scaled from 1,000" if args.quick else ""
         rows.append(("montecarlo hvp_009 10k (asymmetric)", seconds, TARGETS["montecarlo"], note))
