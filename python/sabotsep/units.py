@@ -7,13 +7,39 @@ needed is an error, and so is a unit of the wrong kind.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
+import sys
 from dataclasses import dataclass
 
-import pint
+# pint imports dask at its own import when dask is installed (for dask arrays
+# of quantities, which sabotsep never makes), doubling the cost of every short
+# command. While dask is not yet imported, pint is shown it as absent
+# (`find_spec` reads a None entry in sys.modules as "not installed"); dask
+# stays importable for the study executors afterwards. Modules that need
+# pint import it from here, so that this runs first.
+if "dask" in sys.modules:
+    import pint
+else:
+    sys.modules["dask"] = None  # type: ignore[assignment]
+    try:
+        import pint
+    finally:
+        del sys.modules["dask"]
 
-ureg = pint.UnitRegistry()
+
+def _registry() -> pint.UnitRegistry:
+    """pint's default units. Parsing its definitions file is most of the cost
+    of a short command (~0.3 s), so the parsed form is kept in pint's own
+    user cache; where that cannot be written the registry is built afresh."""
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except OSError:
+        return pint.UnitRegistry()
+
+
+ureg = _registry()
 Quantity = ureg.Quantity
 
 
@@ -75,12 +101,12 @@ def parse_quantity(value: object, kind: str) -> pint.Quantity:
         if not unit:
             raise UnitError(f"{bare} {value!r}")
         try:
-            quantity = Quantity(float(number), ureg.parse_units(unit))
+            quantity = Quantity(float(number), _units(unit))
         except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError) as err:
             raise UnitError(f"{expected}, got {value!r} (unknown unit {unit!r})") from err
         except Exception as err:  # pint raises assorted errors on malformed units
             raise UnitError(f"{expected}, got {value!r} ({err})") from err
-    if not quantity.is_compatible_with(spec.si):
+    if not quantity.is_compatible_with(_units(spec.si)):
         raise UnitError(f"{expected}, got {value!r}")
     if kind in ("angle", "angular velocity") and not _has_angle_unit(quantity):
         raise UnitError(f"{expected}, got {value!r} (an angle needs an angle unit)")
@@ -98,9 +124,29 @@ def _has_angle_unit(quantity: pint.Quantity) -> bool:
     return any(word in str(quantity.units) for word in ANGLE_UNIT_WORDS)
 
 
+@functools.cache
+def _units(text: str) -> pint.Unit:
+    """A unit string parsed once (a case repeats a few units many times)."""
+    return ureg.parse_units(text)
+
+
+@functools.cache
+def _si_factor(units: pint.Unit, kind: str) -> float | None:
+    """The factor taking a value in `units` to the SI unit of `kind`, or
+    None for a unit with an offset (°C, °F), which pint converts itself."""
+    si = _units(KINDS[kind].si)
+    if Quantity(0.0, units).to(si).magnitude != 0.0:
+        return None
+    return float(Quantity(1.0, units).to(si).magnitude)
+
+
 def to_si(quantity: pint.Quantity, kind: str) -> float:
-    """The magnitude of `quantity` in the SI unit of `kind` (radians for angles)."""
-    return float(quantity.to(KINDS[kind].si).magnitude)
+    """The magnitude of `quantity` in the SI unit of `kind` (radians for angles).
+    pint multiplies by the same factor; it is looked up once per unit."""
+    factor = _si_factor(quantity.units, kind)
+    if factor is None:
+        return float(quantity.to(_units(KINDS[kind].si)).magnitude)
+    return float(quantity.magnitude) * factor
 
 
 def format_quantity(quantity: pint.Quantity) -> str:

@@ -3,10 +3,10 @@
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyList};
 use sabotsep_core::integrate::{self, OdeSystem};
 use sabotsep_core::sim::symmetric::{free_scales, rest_state, solve_plain, FreePhase};
-use sabotsep_core::sim::{self, Outcome, Problem, Regime};
+use sabotsep_core::sim::{self, summary, Outcome, Problem, Regime, RunSummary};
 
 use crate::errors::problem_error;
 
@@ -14,35 +14,35 @@ fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
 }
 
-/// A list of names that repeat in runs (a column of long-format rows): one
-/// Python string per run, shared by its rows.
-fn repeated_names<'a, 'py>(
-    py: Python<'py>,
-    names: impl Iterator<Item = &'a str>,
-) -> PyResult<Bound<'py, PyList>> {
-    let mut last: Option<(&str, Bound<'py, PyString>)> = None;
-    let items: Vec<Bound<'py, PyString>> = names
-        .map(|name| match &last {
-            Some((prev, obj)) if *prev == name => obj.clone(),
-            _ => {
-                let obj = PyString::new(py, name);
-                last = Some((name, obj.clone()));
-                obj
-            }
+/// A text column as codes into its list of names (first appearance order):
+/// Python turns it into a string array in one indexing step, instead of one
+/// string object per row.
+fn coded<'a>(names: impl Iterator<Item = &'a str>) -> (Vec<&'a str>, Vec<i64>) {
+    let mut table: Vec<&str> = Vec::new();
+    let codes = names
+        .map(|name| {
+            let at = table.iter().position(|&n| n == name).unwrap_or_else(|| {
+                table.push(name);
+                table.len() - 1
+            });
+            at as i64
         })
         .collect();
-    PyList::new(py, items)
+    (table, codes)
 }
 
 fn outcome_to_dict<'py>(py: Python<'py>, out: Outcome) -> PyResult<Bound<'py, PyDict>> {
     let tr = out.trajectory;
     let d = PyDict::new(py);
     let cols = PyDict::new(py);
-    cols.set_item(
-        "body",
-        repeated_names(py, tr.body.iter().map(|&b| tr.bodies[b].as_str()))?,
-    )?;
-    cols.set_item("regime", repeated_names(py, tr.regime.iter().copied())?)?;
+    let text = PyDict::new(py);
+    let body = tr.body.iter().map(|&b| b as i64).collect::<Vec<_>>();
+    cols.set_item("body", body.into_pyarray(py))?;
+    text.set_item("body", PyList::new(py, &tr.bodies)?)?;
+    let (regimes, codes) = coded(tr.regime.iter().copied());
+    cols.set_item("regime", codes.into_pyarray(py))?;
+    text.set_item("regime", PyList::new(py, regimes)?)?;
+    d.set_item("text_columns", text)?;
     for (name, values) in tr.columns {
         cols.set_item(name, array(py, values))?;
     }
@@ -76,28 +76,112 @@ fn outcome_to_dict<'py>(py: Python<'py>, out: Outcome) -> PyResult<Bound<'py, Py
     d.set_item("n_rejected", tr.n_rejected)?;
     d.set_item("n_fevals", tr.n_fevals)?;
     d.set_item("error", out.error)?;
-    match tr.rod_disturbance {
-        Some(rod) => {
-            let r = PyDict::new(py);
-            r.set_item("transverse_velocity_m_s", rod.transverse_velocity.to_vec())?;
-            r.set_item("angular_rate_rad_s", rod.angular_rate.to_vec())?;
-            r.set_item("jump_angle_rad", rod.jump_angle)?;
-            d.set_item("rod", r)?;
-        }
-        None => d.set_item("rod", py.None())?,
-    }
     Ok(d)
 }
 
-/// Run a problem given as the case layer's JSON; returns the columns, step
-/// log, events and counts. The GIL is released while the core runs.
+/// A number of the summary: None where it is not reached or not defined.
+fn reached(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// The run's one summary (core `sim::summary`, model.md §7.5.1) as the
+/// nested dict summary.json holds.
+pub fn summary_to_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "status",
+        if s.error.is_some() {
+            "failed"
+        } else {
+            "finished"
+        },
+    )?;
+    d.set_item("error", s.error.clone())?;
+    d.set_item("n_steps", s.n_steps)?;
+    d.set_item("n_rejected", s.n_rejected)?;
+    d.set_item("n_fevals", s.n_fevals)?;
+    let events = PyList::empty(py);
+    for e in &s.events {
+        let ev = PyDict::new(py);
+        ev.set_item("name", &e.name)?;
+        ev.set_item("t_s", e.t_s)?;
+        ev.set_item("x_m", e.x_m)?;
+        events.append(ev)?;
+    }
+    d.set_item("events", events)?;
+    let petals = PyDict::new(py);
+    for p in &s.petals {
+        let e = PyDict::new(py);
+        e.set_item("lift_off_t_s", reached(p.lift_off_t_s))?;
+        e.set_item("free_flight_t_s", reached(p.free_flight_t_s))?;
+        e.set_item("free_flight_x_m", reached(p.free_flight_x_m))?;
+        petals.set_item(&p.body, e)?;
+    }
+    d.set_item("petals", petals)?;
+    for (name, value) in [
+        ("lift_off_first_t_s", s.lift_off_first_t_s),
+        ("lift_off_last_t_s", s.lift_off_last_t_s),
+        ("free_flight_first_t_s", s.free_flight_first_t_s),
+        ("free_flight_last_t_s", s.free_flight_last_t_s),
+        ("free_flight_first_x_m", s.free_flight_first_x_m),
+        ("free_flight_last_x_m", s.free_flight_last_x_m),
+        ("end_t_s", s.end_t_s),
+        ("min_clearance_m", s.min_clearance_m),
+    ] {
+        d.set_item(name, reached(value))?;
+    }
+    let finals = PyDict::new(py);
+    for f in &s.finals {
+        let e = PyDict::new(py);
+        for (name, value) in [
+            ("t_s", f.t_s),
+            ("x_m", f.x_m),
+            ("r_m", f.r_m),
+            ("dr_m", f.dr_m),
+            ("alpha_deg", f.alpha_deg),
+            ("vr_m_s", f.vr_m_s),
+        ] {
+            e.set_item(name, value)?;
+        }
+        finals.set_item(&f.body, e)?;
+    }
+    d.set_item("final", finals)?;
+    let rod = &s.rod;
+    let [vy, vz] = rod.transverse_velocity_m_s;
+    let [wy, wz] = rod.angular_rate_rad_s;
+    for (name, magnitude, y, z) in [
+        (
+            "rod_transverse_velocity_m_s",
+            rod.transverse_speed(),
+            vy,
+            vz,
+        ),
+        ("rod_angular_rate_rad_s", rod.transverse_rate(), wy, wz),
+    ] {
+        let e = PyDict::new(py);
+        e.set_item("magnitude", magnitude)?;
+        e.set_item("Y", y)?;
+        e.set_item("Z", z)?;
+        d.set_item(name, e)?;
+    }
+    d.set_item("rod_jump_angle_rad", rod.jump_angle_rad)?;
+    Ok(d)
+}
+
+/// Run a problem given as the case layer's JSON; returns the columns (the
+/// text columns `body` and `regime` as codes into `text_columns`), step log,
+/// events, counts and the run's summary. The GIL is released while the core runs.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, problem_json: &str) -> PyResult<Bound<'py, PyDict>> {
-    let text = problem_json.to_owned();
-    let outcome = py
-        .detach(move || sim::simulate_json(&text))
-        .map_err(problem_error)?;
-    outcome_to_dict(py, outcome)
+    let problem = Problem::from_json(problem_json).map_err(problem_error)?;
+    let (outcome, summary) = py.detach(|| {
+        let outcome = sim::simulate(&problem);
+        let summary = summary::of_outcome(&problem, &outcome, &[]);
+        (outcome, summary)
+    });
+    let d = outcome_to_dict(py, outcome)?;
+    d.set_item("summary", summary_to_dict(py, &summary)?)?;
+    Ok(d)
 }
 
 /// Times, row-major states and the evaluation count of an integration.
@@ -228,5 +312,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(mass_check, m)?)?;
     m.add_class::<PetalOde>()?;
+    // The one home of the limit, for the case layer's own check.
+    m.add(
+        "MAX_SCOOP_SEGMENTS",
+        sabotsep_core::geometry::MAX_SCOOP_SEGMENTS,
+    )?;
     Ok(())
 }

@@ -6,6 +6,7 @@ pub mod error;
 pub mod petal;
 pub mod problem;
 pub mod spec;
+pub mod summary;
 pub mod symmetric;
 pub mod trajectory;
 
@@ -15,7 +16,8 @@ pub use crate::models::Discard;
 pub use error::SimError;
 pub use problem::Problem;
 pub use spec::{ProblemSpec, RunChoices};
-pub use trajectory::{Regime, RodDisturbance, Trajectory};
+pub use summary::RunSummary;
+pub use trajectory::{Regime, Trajectory};
 
 /// A simulation's result: everything computed, and the error that stopped it
 /// early, if any (the trajectory then ends where the failure happened).
