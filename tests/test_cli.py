@@ -205,3 +205,16 @@ def test_a_shown_case_runs_under_the_preset_it_is_given(
     assert built_in["free_flight_x_m"] == pytest.approx(free_flight_x_m, abs=5e-4)
     assert 1e3 * petal["r_m"] == pytest.approx(r_mm, abs=0.05)
     assert petal["alpha_deg"] == pytest.approx(alpha_deg, abs=0.005)
+
+
+@pytest.mark.parametrize(
+    ("field", "names"),
+    [
+        ("models.attached_corner", "'scoop_state', 'sonic_pitot'"),
+        ("models.scoop_loading", "'literal', 'cavity'"),
+    ],
+)
+def test_a_wrong_reading_is_refused_with_the_valid_names(capsys, field, names):
+    assert main(["run", "hvp_009", "--set", f"{field}=bogus"]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert field in err and f"expected one of {names}, got 'bogus'" in err

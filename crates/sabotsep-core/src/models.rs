@@ -38,11 +38,11 @@ pub fn one_of<C: Choice>() -> String {
 }
 
 macro_rules! choice {
-    ($(#[$doc:meta])* $name:ident = $field:literal {
+    ($(#[$doc:meta])* $name:ident = $field:literal $(: $extra:ident)? {
         $($(#[$vdoc:meta])* $variant:ident = $text:literal),+ $(,)?
     }) => {
         $(#[$doc])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize $(, $extra)?)]
         #[serde(rename_all = "snake_case")]
         pub enum $name {
             $($(#[$vdoc])* $variant),+
@@ -63,7 +63,7 @@ macro_rules! choice {
 
 choice! {
     /// The paper's two codes, each a complete model set (model.md §7.1).
-    Preset = "models.preset" { Modified = "modified", Original = "original" }
+    Preset = "models.preset": Default { #[default] Modified = "modified", Original = "original" }
 }
 
 choice! {
@@ -104,6 +104,27 @@ choice! {
 }
 
 choice! {
+    /// The state that turns the inner corner onto the underside behind an
+    /// attached single cone (model.md §6.4.1).
+    AttachedCorner = "models.attached_corner" {
+        /// The cone's own supersonic post-shock stream, turned by π − θf.
+        ScoopState = "scoop_state",
+        /// A sonic corner fed by the pitot pressure of the turned stream.
+        SonicPitot = "sonic_pitot",
+    }
+}
+
+choice! {
+    /// How the scoop is loaded in the interaction region (model.md §6.4.1).
+    ScoopLoading = "models.scoop_loading" {
+        /// Paper §3.3's attached/detached/three-segment logic.
+        Literal = "literal",
+        /// The closed petals' annular cavity at the pitot pressure (eq. 44).
+        Cavity = "cavity",
+    }
+}
+
+choice! {
     /// The attitude states (model.md §4.5); unset, it follows the discard.
     Attitude = "models.attitude" {
         Planar = "planar",
@@ -130,14 +151,18 @@ choice! {
 
 choice! {
     /// Which solution of the pair is carried on (model.md §3.2).
-    Propagate = "solver.propagate" { Lower = "lower", Higher = "higher" }
+    Propagate = "solver.propagate": Default { #[default] Lower = "lower", Higher = "higher" }
 }
 
 choice! {
     /// Symmetric: one petal computed, the others by symmetry, the rod
     /// undisturbed. Asymmetric: every petal its own body, the rod a free body
     /// reacting to them (model.md §7.6).
-    Discard = "simulation.discard" { Symmetric = "symmetric", Asymmetric = "asymmetric" }
+    Discard = "simulation.discard": Default {
+        #[default]
+        Symmetric = "symmetric",
+        Asymmetric = "asymmetric",
+    }
 }
 
 /// Every choice's field and names, in one list (errors, the binding).
@@ -153,6 +178,8 @@ pub fn all_choices() -> Vec<(&'static str, Vec<&'static str>)> {
         entry::<SideFaces>(),
         entry::<Pulse>(),
         entry::<UndersideChoking>(),
+        entry::<AttachedCorner>(),
+        entry::<ScoopLoading>(),
         entry::<Attitude>(),
         entry::<Interaction>(),
         entry::<Pivot>(),
@@ -185,24 +212,6 @@ pub fn check_names(problem: &serde_json::Value) -> Result<(), SimError> {
     Ok(())
 }
 
-impl Default for Preset {
-    fn default() -> Self {
-        Preset::Modified
-    }
-}
-
-impl Default for Propagate {
-    fn default() -> Self {
-        Propagate::Lower
-    }
-}
-
-impl Default for Discard {
-    fn default() -> Self {
-        Discard::Symmetric
-    }
-}
-
 impl Attitude {
     /// Symmetric discard keeps a petal in its plane of symmetry, so the 7
     /// planar states are exact (model.md §4.5); asymmetric discard needs six
@@ -229,6 +238,8 @@ pub struct ModelSet {
     /// Multiplies the underside and side-face pressures (model.md §6.3).
     pub underside_factor: f64,
     pub underside_choking: UndersideChoking,
+    pub attached_corner: AttachedCorner,
+    pub scoop_loading: ScoopLoading,
     pub interaction: Interaction,
     pub pivot: Pivot,
 }
@@ -252,6 +263,8 @@ impl Preset {
             pulse_factor: 1.0,
             underside_factor: 1.0,
             underside_choking: UndersideChoking::Never,
+            attached_corner: AttachedCorner::SonicPitot,
+            scoop_loading: ScoopLoading::Literal,
             interaction: Interaction::Paper,
             pivot: Pivot::AftEnd,
         };
@@ -316,13 +329,15 @@ mod tests {
         round_trips::<SideFaces>();
         round_trips::<Pulse>();
         round_trips::<UndersideChoking>();
+        round_trips::<AttachedCorner>();
+        round_trips::<ScoopLoading>();
         round_trips::<Attitude>();
         round_trips::<Interaction>();
         round_trips::<Pivot>();
         round_trips::<Controller>();
         round_trips::<Propagate>();
         round_trips::<Discard>();
-        assert_eq!(all_choices().len(), 13);
+        assert_eq!(all_choices().len(), 15);
     }
 
     #[test]

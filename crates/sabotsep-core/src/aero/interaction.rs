@@ -15,8 +15,9 @@ use super::underside::{
     CornerExpansion, UndersideInputs, UndersideModel, UndersidePressure, UndersideRegime,
 };
 use super::{AeroError, Load};
-use crate::gas::{ShockBranch, Turn};
+use crate::gas::{self, ShockBranch, Turn};
 use crate::geometry::{ConicalStrip, SideFace};
+use crate::models::{AttachedCorner, ScoopLoading};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Pressure over a scoop behind a detached shock (model.md §6.4.1).
@@ -155,12 +156,7 @@ pub fn scoop_pressures(
                 corner_stagnation: p0_corner,
             })
         }
-        _ => Ok(ScoopPressures {
-            segments: [constant(flow.pitot)?; MAX_SEGMENTS],
-            count: n,
-            flow: ScoopFlow::Stagnation,
-            corner_stagnation: flow.pitot,
-        }),
+        _ => cavity_pressures(n, flow),
     }
 }
 
@@ -185,6 +181,11 @@ pub struct InteractionModel {
     pub corner: CornerExpansion,
     /// Scales the underside and side-face gauge pressures (1 = the model).
     pub underside_factor: f64,
+    /// The state that turns the corner behind an attached single cone
+    /// (model.md §6.4.1).
+    pub attached_corner: AttachedCorner,
+    /// How the scoop is loaded while the petals are closed (model.md §6.4.1).
+    pub scoop_loading: ScoopLoading,
 }
 
 /// The interaction load and what produced it.
@@ -280,23 +281,35 @@ impl InteractionModel {
         pose: &InteractionPose,
     ) -> Result<InteractionLoad, AeroError> {
         let scoop = &surfaces.scoop;
-        let sp = scoop_pressures(scoop, flow, &pose.pitch, self.detached)?;
+        let sp = match self.scoop_loading {
+            ScoopLoading::Literal => scoop_pressures(scoop, flow, &pose.pitch, self.detached)?,
+            ScoopLoading::Cavity => cavity_pressures(scoop.len(), flow)?,
+        };
         let mut load = Load::ZERO;
         for (strip, law) in scoop.iter().zip(&sp.segments[..sp.count]) {
             load += strip.load(law);
         }
+        let theta_f = scoop[0].strip.theta;
+        let scoop_state = match (self.attached_corner, sp.flow, sp.count) {
+            (AttachedCorner::ScoopState, ScoopFlow::Attached, 1) => {
+                self.scoop_state_corner(&scoop[0], flow, &pose.pitch)?
+            }
+            _ => None,
+        };
+        let (corner_stagnation, corner) =
+            scoop_state.unwrap_or((sp.corner_stagnation, self.corner));
         let inputs = UndersideInputs {
             freestream_mach: flow.mach,
             gamma: flow.free.gamma,
-            scoop_stagnation_pressure: sp.corner_stagnation,
-            theta_f_inner: scoop[0].strip.theta,
+            scoop_stagnation_pressure: corner_stagnation,
+            theta_f_inner: theta_f,
             corner_height: pose.corner_gap.max(MIN_GAP),
             pitch: pose.pitch,
             length: surfaces.underside_length,
             inlet_gap: pose.corner_gap.max(MIN_GAP),
             exit_gap: pose.aft_gap.max(MIN_GAP),
         };
-        let under = self.underside.solve_with(&inputs, Some(&self.corner))?;
+        let under = self.underside.solve_with(&inputs, Some(&corner))?;
         let p_inf = flow.free.pressure;
         let underside = underside_load(&under.pressure, p_inf, self.underside_factor, surfaces);
         load += underside;
@@ -308,6 +321,48 @@ impl InteractionModel {
             underside,
         })
     }
+}
+
+impl InteractionModel {
+    /// `attached_corner = "scoop_state"` (model.md §6.4.1): the supersonic
+    /// stream behind the single cone's attached shock (M_s, p_s) turns the
+    /// corner by π − θf itself. Returns its total pressure
+    /// p_s·(p0/p)(M_s) and the corner expansion from M_s; `None` when the
+    /// cone is in expansion (δ ≤ 0, loaded at p∞, the sonic corner kept).
+    pub fn scoop_state_corner(
+        &self,
+        cone: &PreparedStrip,
+        flow: &FlowState,
+        pitch: &Pitch,
+    ) -> Result<Option<(f64, CornerExpansion)>, AeroError> {
+        let turn = deflection_trig(cone, pitch);
+        if turn.sin <= 0.0 {
+            return Ok(None);
+        }
+        let gamma = flow.free.gamma;
+        let shock = flow
+            .shocks
+            .shock(turn.sin.atan2(turn.cos), ShockBranch::Weak)?;
+        let mach = shock.jump.mach2;
+        let total =
+            flow.free.pressure * shock.jump.p2_p1 * gas::stagnation_pressure_ratio(mach, gamma)?;
+        let corner = self
+            .underside
+            .expansion_from(mach, cone.strip.theta, gamma, flow.mach)?;
+        Ok(Some((total, corner)))
+    }
+}
+
+/// `scoop_loading = "cavity"` (model.md §6.4.1): while the petals are closed
+/// the scoop is a forward-facing annular cavity, every segment at the pitot
+/// pressure behind the bow shock (paper eq. 44), which also feeds the corner.
+pub fn cavity_pressures(count: usize, flow: &FlowState) -> Result<ScoopPressures, AeroError> {
+    Ok(ScoopPressures {
+        segments: [RadialPressure::constant(flow.pitot - flow.free.pressure)?; MAX_SEGMENTS],
+        count,
+        flow: ScoopFlow::Stagnation,
+        corner_stagnation: flow.pitot,
+    })
 }
 
 /// Load of the underside pressure p(s), s = −z aft of the corner, on the

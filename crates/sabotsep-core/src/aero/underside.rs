@@ -87,7 +87,35 @@ pub fn base_level(
     freestream_mach: f64,
     limit: ExpansionLimit,
 ) -> Result<BaseLevel, UndersideError> {
+    base_level_from(
+        scoop_stagnation_pressure,
+        1.0,
+        theta_f_inner,
+        gamma,
+        freestream_mach,
+        limit,
+    )
+}
+
+/// A stream at Mach `mach_in` ≥ 1 and total pressure p0 turned round the
+/// corner by π − θf: ν(M2) = ν(M_in) + π − θf, P2 = p0·(p/p0)(M2)
+/// (model.md §6.3.1, §6.4.1: M_in = 1 for a sonic corner, the scoop's own
+/// post-shock Mach number for `attached_corner = "scoop_state"`).
+pub fn base_level_from(
+    scoop_stagnation_pressure: f64,
+    mach_in: f64,
+    theta_f_inner: f64,
+    gamma: f64,
+    freestream_mach: f64,
+    limit: ExpansionLimit,
+) -> Result<BaseLevel, UndersideError> {
     let p0 = scoop_stagnation_pressure;
+    require(
+        mach_in.is_finite() && mach_in >= 1.0,
+        "Mach number at the corner",
+        mach_in,
+        ">= 1",
+    )?;
     require(p0 > 0.0, "scoop stagnation pressure (Pa)", p0, "> 0")?;
     let tf = theta_f_inner;
     require(
@@ -96,7 +124,9 @@ pub fn base_level(
         tf,
         "0 < theta_f <= pi",
     )?;
-    let turning = PI - tf;
+    let nu_in = gas::prandtl_meyer(mach_in, gamma)?;
+    // The Prandtl–Meyer angle to reach: the corner's own plus the turn.
+    let turning = nu_in + PI - tf;
     let nu_max = gas::prandtl_meyer_max(gamma)?;
     let cap = match limit {
         ExpansionLimit::Strict => None,
@@ -120,7 +150,7 @@ pub fn base_level(
     Ok(BaseLevel {
         mach,
         pressure: p0 / gas::stagnation_pressure_ratio(mach, gamma)?,
-        turning: gas::prandtl_meyer(mach, gamma)?,
+        turning: gas::prandtl_meyer(mach, gamma)? - nu_in,
         capped,
     })
 }
@@ -469,9 +499,23 @@ impl UndersideModel {
         gamma: f64,
         freestream_mach: f64,
     ) -> Result<CornerExpansion, UndersideError> {
+        self.expansion_from(1.0, theta_f_inner, gamma, freestream_mach)
+    }
+
+    /// The corner expansion of a stream reaching the corner at Mach
+    /// `mach_in` ≥ 1 ([`base_level_from`]); its pressure ratio is P2 over
+    /// that stream's total pressure.
+    pub fn expansion_from(
+        &self,
+        mach_in: f64,
+        theta_f_inner: f64,
+        gamma: f64,
+        freestream_mach: f64,
+    ) -> Result<CornerExpansion, UndersideError> {
         // base_level is linear in p0': evaluate it at p0' = 1.
-        let unit = base_level(
+        let unit = base_level_from(
             1.0,
+            mach_in,
             theta_f_inner,
             gamma,
             freestream_mach,

@@ -219,6 +219,8 @@ fn flow_models(
             .expansion(scoop[0].theta, gamma, flow.mach)
             .map_err(AeroError::from)?,
         underside_factor: m.underside_factor,
+        attached_corner: m.attached_corner,
+        scoop_loading: m.scoop_loading,
     };
     let analytic = match m.interaction {
         models::Interaction::Paper => None,

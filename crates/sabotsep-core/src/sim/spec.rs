@@ -7,8 +7,9 @@ use serde::{Deserialize, Serialize};
 use super::SimError;
 use crate::geometry::PetalSpec;
 use crate::models::{
-    check_names, Attitude, Controller, DetachedScoop, Discard, Interaction, ModelSet, Newtonian,
-    Pivot, Preset, Propagate, Pulse, ScoopGeometry, SideFaces, UndersideChoking,
+    check_names, AttachedCorner, Attitude, Controller, DetachedScoop, Discard, Interaction,
+    ModelSet, Newtonian, Pivot, Preset, Propagate, Pulse, ScoopGeometry, ScoopLoading, SideFaces,
+    UndersideChoking,
 };
 
 #[derive(Debug, Clone, Deserialize)]
@@ -112,6 +113,8 @@ pub struct ModelSpec {
     pub pulse_factor: Option<f64>,
     pub underside_factor: Option<f64>,
     pub underside_choking: Option<UndersideChoking>,
+    pub attached_corner: Option<AttachedCorner>,
+    pub scoop_loading: Option<ScoopLoading>,
     pub interaction: Option<Interaction>,
     pub pivot: Option<Pivot>,
     /// Unset, it follows the discard ([`Attitude::for_discard`]).
@@ -131,6 +134,8 @@ impl ModelSpec {
             pulse_factor: self.pulse_factor.unwrap_or(p.pulse_factor),
             underside_factor: self.underside_factor.unwrap_or(p.underside_factor),
             underside_choking: self.underside_choking.unwrap_or(p.underside_choking),
+            attached_corner: self.attached_corner.unwrap_or(p.attached_corner),
+            scoop_loading: self.scoop_loading.unwrap_or(p.scoop_loading),
             interaction: self.interaction.unwrap_or(p.interaction),
             pivot: self.pivot.unwrap_or(p.pivot),
         }
