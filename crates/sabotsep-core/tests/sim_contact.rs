@@ -4,8 +4,8 @@
 //! unsupported combinations are refused by name.
 
 use sabotsep_core::dynamics::{ContactModel, ContactSprings, EulerAngles313};
-use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::models::{Attitude, Choice, Contact, Discard};
+use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
 use nalgebra::Vector3;

@@ -5,8 +5,8 @@
 //! is refused.
 
 use sabotsep_core::dynamics::EulerAngles313;
-use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::models::{Attitude, Discard};
+use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
 use nalgebra::Vector3;
