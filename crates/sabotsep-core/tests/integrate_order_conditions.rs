@@ -1,156 +1,148 @@
-//! Order conditions of every shipped table from rooted trees (model.md §3.2):
-//! Σ b_i Φ_i(t) = 1/γ(t) for all trees up to the order, and not at the next.
-//! The trees are generated here (Butcher's theory, HNW I §II.2), not read
-//! from the tables' own verification records.
+//! Order conditions (model.md §3.2). The library's rooted trees are checked
+//! against the published counts (OEIS A000081) and known densities; every
+//! shipped table satisfies its declared orders (the load-time check) and
+//! misses the next order by far more than rounding (checked here with plain
+//! residuals); a table whose declared orders its coefficients do not have
+//! is refused with the orders found.
 
-use sabotsep_core::integrate::{builtin, builtin_names, Tableau};
-
-/// A rooted tree: its order, density γ and the indices of its subtrees.
-struct Tree {
-    order: usize,
-    gamma: f64,
-    children: Vec<usize>,
-}
-
-/// All rooted trees up to `max_order`, each exactly once: a tree of order n
-/// is a multiset of subtrees with orders summing to n−1, enumerated with
-/// non-decreasing subtree indices.
-fn rooted_trees(max_order: usize) -> Vec<Tree> {
-    let mut trees = vec![Tree {
-        order: 1,
-        gamma: 1.0,
-        children: vec![],
-    }];
-    for n in 2..=max_order {
-        let mut new = Vec::new();
-        let mut stack = Vec::new();
-        multisets(&trees, n - 1, 0, &mut stack, &mut new);
-        for children in new {
-            let gamma = n as f64 * children.iter().map(|&c| trees[c].gamma).product::<f64>();
-            trees.push(Tree {
-                order: n,
-                gamma,
-                children,
-            });
-        }
-    }
-    trees
-}
-
-fn multisets(
-    trees: &[Tree],
-    remaining: usize,
-    min_index: usize,
-    stack: &mut Vec<usize>,
-    out: &mut Vec<Vec<usize>>,
-) {
-    if remaining == 0 {
-        out.push(stack.clone());
-        return;
-    }
-    for (i, tree) in trees.iter().enumerate().skip(min_index) {
-        if tree.order <= remaining {
-            stack.push(i);
-            multisets(trees, remaining - tree.order, i, stack, out);
-            stack.pop();
-        }
-    }
-}
-
-/// Stage vectors Φ_i(t) of every tree: Φ(leaf) = 1, Φ(t) = Π_children A·Φ(child).
-/// With `magnitude`, |A| is used instead: Σ|w|Φ(|A|) bounds the rounding of
-/// the residual (tables with large coefficients, e.g. vern65, cancel a lot).
-fn stage_weights(tab: &Tableau, trees: &[Tree], magnitude: bool) -> Vec<Vec<f64>> {
-    let coef = |i: usize, j: usize| {
-        if magnitude {
-            tab.a(i, j).abs()
-        } else {
-            tab.a(i, j)
-        }
-    };
-    let s = tab.stages();
-    let mut phi: Vec<Vec<f64>> = Vec::with_capacity(trees.len());
-    let mut a_phi: Vec<Vec<f64>> = Vec::with_capacity(trees.len());
-    for tree in trees {
-        let mut v = vec![1.0; s];
-        for &c in &tree.children {
-            for (i, vi) in v.iter_mut().enumerate() {
-                *vi *= a_phi[c][i];
-            }
-        }
-        let av: Vec<f64> = (0..s)
-            .map(|i| (0..i).map(|j| coef(i, j) * v[j]).sum())
-            .collect();
-        phi.push(v);
-        a_phi.push(av);
-    }
-    phi
-}
-
-/// Per order: the largest |Σ w Φ − 1/γ| divided by its rounding bound
-/// 64·ε·(1 + Σ|w|Φ(|A|)), and the largest plain residual.
-fn residuals(
-    w: &[f64],
-    trees: &[Tree],
-    phi: &[Vec<f64>],
-    phi_abs: &[Vec<f64>],
-    max_order: usize,
-) -> (Vec<f64>, Vec<f64>) {
-    let mut scaled = vec![0.0f64; max_order + 1];
-    let mut plain = vec![0.0f64; max_order + 1];
-    for ((tree, p), pa) in trees.iter().zip(phi).zip(phi_abs) {
-        let sum: f64 = w.iter().zip(p).map(|(a, b)| a * b).sum();
-        let bound: f64 = w.iter().zip(pa).map(|(a, b)| a.abs() * b).sum();
-        let res = (sum - 1.0 / tree.gamma).abs();
-        let o = tree.order;
-        scaled[o] = scaled[o].max(res / (64.0 * f64::EPSILON * (1.0 + bound)));
-        plain[o] = plain[o].max(res);
-    }
-    (scaled, plain)
-}
+use sabotsep_core::integrate::order_conditions::{rooted_trees, Tree};
+use sabotsep_core::integrate::{builtin, builtin_names, ErrorEstimate, Tableau, TableauError};
 
 #[test]
 fn tree_counts_match_oeis_a000081() {
-    let trees = rooted_trees(10);
-    let counts: Vec<usize> = (1..=10)
+    let trees = rooted_trees();
+    let counts: Vec<usize> = (1..=12)
         .map(|n| trees.iter().filter(|t| t.order == n).count())
         .collect();
-    assert_eq!(counts, vec![1, 1, 2, 4, 9, 20, 48, 115, 286, 719]);
-    // γ of the tall tree of order n is n!
-    let tall5 = trees
-        .iter()
-        .filter(|t| t.order == 5)
-        .map(|t| t.gamma)
-        .fold(0.0, f64::max);
-    assert_eq!(tall5, 120.0);
+    assert_eq!(
+        counts,
+        vec![1, 1, 2, 4, 9, 20, 48, 115, 286, 719, 1842, 4766]
+    );
+    let gammas = |n: usize| -> Vec<f64> {
+        let mut g: Vec<f64> = trees
+            .iter()
+            .filter(|t| t.order == n)
+            .map(|t| t.gamma)
+            .collect();
+        g.sort_by(f64::total_cmp);
+        g
+    };
+    // order 4 (HNW I Table II.2.2): bushy 4, 8, 12, tall 24
+    assert_eq!(gammas(4), vec![4.0, 8.0, 12.0, 24.0]);
+    // the tall tree of order n has γ = n!
+    assert_eq!(gammas(5).last(), Some(&120.0));
+}
+
+/// |Σ w Φ(t) − 1/γ(t)| largest over the trees of each order up to `max`.
+fn plain_residuals(tab: &Tableau, w: &[f64], trees: &[Tree], max: usize) -> Vec<f64> {
+    let s = tab.stages();
+    let mut a_phi: Vec<Vec<f64>> = Vec::new();
+    let mut worst = vec![0.0f64; max + 1];
+    for tree in trees.iter().take_while(|t| t.order <= max) {
+        let mut phi = vec![1.0; s];
+        for &c in &tree.children {
+            for (p, x) in phi.iter_mut().zip(&a_phi[c]) {
+                *p *= x;
+            }
+        }
+        let sum: f64 = w.iter().zip(&phi).map(|(a, b)| a * b).sum();
+        let o = tree.order;
+        worst[o] = worst[o].max((sum - 1.0 / tree.gamma).abs());
+        a_phi.push(
+            (0..s)
+                .map(|i| (0..i).map(|j| tab.a(i, j) * phi[j]).sum())
+                .collect(),
+        );
+    }
+    worst
 }
 
 #[test]
 fn every_shipped_table_has_its_orders_and_no_more() {
-    let max_order = 10;
-    let trees = rooted_trees(max_order);
+    let trees = rooted_trees();
     for name in builtin_names() {
         let tab = builtin(name).unwrap();
-        let phi = stage_weights(&tab, &trees, false);
-        let phi_abs = stage_weights(&tab, &trees, true);
-        for (label, w, p) in [
-            ("b", tab.b(), tab.order_b() as usize),
-            ("bhat", tab.bhat(), tab.order_bhat() as usize),
-        ] {
-            let (scaled, r) = residuals(w, &trees, &phi, &phi_abs, max_order);
-            for order in 1..=p {
+        let mut rows = vec![
+            ("b", tab.b().to_vec(), tab.order_b() as usize),
+            ("bhat", tab.bhat().to_vec(), tab.order_bhat() as usize),
+        ];
+        if let ErrorEstimate::Combined853 { bhat2, order_bhat2 } = tab.estimate() {
+            rows.push(("bhat2", bhat2.clone(), *order_bhat2 as usize));
+        }
+        for (label, w, p) in rows {
+            let r = plain_residuals(&tab, &w, trees, p + 1);
+            for (order, res) in r.iter().enumerate().take(p + 1).skip(1) {
                 assert!(
-                    scaled[order] < 1.0 && r[order] < 1e-10,
-                    "{name} {label}: order-{order} trees violated by {:e} (claimed order {p})",
-                    r[order]
+                    *res < 1e-10,
+                    "{name} {label}: order-{order} trees violated by {res:e} (order {p})"
                 );
             }
             assert!(
-                r[p + 1] > 1e-8 && scaled[p + 1] > 1e3,
-                "{name} {label}: satisfies order {} too ({:e}); claimed {p}",
+                r[p + 1] > 1e-8,
+                "{name} {label}: satisfies order {} too ({:e}); declared {p}",
                 p + 1,
                 r[p + 1]
             );
         }
     }
+}
+
+/// rkf23's coefficients with other declared orders, as a user's file.
+fn rkf23_declared(b: u32, bhat: u32) -> Result<Tableau, TableauError> {
+    let text = include_str!("../data/tableaus/rkf23.json")
+        .replacen("\"order_main_b\": 2", &format!("\"order_main_b\": {b}"), 1)
+        .replacen(
+            "\"order_embedded_bhat\": 3",
+            &format!("\"order_embedded_bhat\": {bhat}"),
+            1,
+        );
+    Tableau::from_json_str(&text)
+}
+
+#[test]
+fn declared_orders_the_coefficients_lack_are_refused_with_the_orders_found() {
+    assert!(rkf23_declared(2, 3).is_ok());
+    let err = rkf23_declared(7, 8).unwrap_err();
+    assert_eq!(
+        err,
+        TableauError::OrderConditions {
+            declared: "b = 7, bhat = 8".into(),
+            found: "b = 2, bhat = 3".into(),
+        }
+    );
+    assert!(err.to_string().contains("b = 2, bhat = 3"), "{err}");
+    // declaring less than the coefficients have is refused too: the step
+    // controller's exponent comes from the declared orders
+    assert!(matches!(
+        rkf23_declared(1, 3),
+        Err(TableauError::OrderConditions { .. })
+    ));
+    // orders beyond the generated trees cannot be checked
+    assert!(matches!(
+        rkf23_declared(2, 12),
+        Err(TableauError::Orders { .. })
+    ));
+}
+
+#[test]
+fn dop853_second_embedded_order_is_checked() {
+    let text = include_str!("../src/integrate/tables/dop853.json");
+    assert!(Tableau::from_json_str(text).is_ok());
+    let wrong = text.replacen(
+        "\"order_embedded_bhat2\": 3",
+        "\"order_embedded_bhat2\": 4",
+        1,
+    );
+    assert_eq!(
+        Tableau::from_json_str(&wrong).unwrap_err(),
+        TableauError::OrderConditions {
+            declared: "bhat2 = 4".into(),
+            found: "bhat2 = 3".into(),
+        }
+    );
+    let no_rule = text.replacen("\"error_rule\": \"combined_853\",", "", 1);
+    assert!(matches!(
+        Tableau::from_json_str(&no_rule),
+        Err(TableauError::ErrorRule { .. })
+    ));
 }

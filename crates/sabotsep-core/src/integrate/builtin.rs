@@ -1,10 +1,11 @@
 //! The built-in tables (model.md §3.2): Fehlberg's pairs from
-//! `data/tableaus`, Dormand-Prince 5(4) and Verner 6(5) from `tables/`.
+//! `data/tableaus`, Dormand-Prince 5(4), Verner 6(5) and DOP853 8(5,3)
+//! from `tables/`.
 
 use super::tableau::{Tableau, TableauError};
 use std::sync::OnceLock;
 
-const BUILTIN_JSON: [(&str, &str); 9] = [
+const BUILTIN_JSON: [(&str, &str); 10] = [
     ("rkf12", include_str!("../../data/tableaus/rkf12.json")),
     ("rkf23", include_str!("../../data/tableaus/rkf23.json")),
     ("rkf45", include_str!("../../data/tableaus/rkf45.json")),
@@ -14,6 +15,7 @@ const BUILTIN_JSON: [(&str, &str); 9] = [
     ("rkf89", include_str!("../../data/tableaus/rkf89.json")),
     ("dopri54", include_str!("tables/dopri54.json")),
     ("vern65", include_str!("tables/vern65.json")),
+    ("dop853", include_str!("tables/dop853.json")),
 ];
 
 /// Names of the built-in tables, lowest order first.

@@ -41,17 +41,19 @@ const NONFINITE_SHRINK: f64 = 0.25;
 const PI_ERR_FLOOR: f64 = 1e-4;
 
 impl StepControl {
+    /// `estimate_order` k: the scaled error is O(h^k) (q + 1 for a pair of
+    /// lower order q).
     pub(crate) fn new(
         controller: Controller,
         rule: ExponentRule,
-        lower_order: u32,
+        estimate_order: u32,
         safety: f64,
         fac_min: f64,
         fac_max: f64,
     ) -> Self {
         let k = match rule {
-            ExponentRule::LowerOrderPlusOne => lower_order as f64 + 1.0,
-            ExponentRule::Paper => lower_order as f64,
+            ExponentRule::LowerOrderPlusOne => estimate_order as f64,
+            ExponentRule::Paper => estimate_order as f64 - 1.0,
         };
         Self {
             controller,
@@ -132,7 +134,7 @@ mod tests {
         let mut c = StepControl::new(
             Controller::Standard,
             ExponentRule::LowerOrderPlusOne,
-            4,
+            5,
             0.9,
             0.2,
             5.0,
@@ -154,7 +156,7 @@ mod tests {
         let mut c = StepControl::new(
             Controller::Standard,
             ExponentRule::Paper,
-            2,
+            3,
             0.9,
             0.01,
             50.0,
@@ -168,7 +170,7 @@ mod tests {
         let mut c = StepControl::new(
             Controller::Halving,
             ExponentRule::LowerOrderPlusOne,
-            4,
+            5,
             0.9,
             0.2,
             5.0,

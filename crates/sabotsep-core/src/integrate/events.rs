@@ -1,6 +1,10 @@
-//! Event detection and root finding on the dense output (model.md §3.5).
+//! Event detection and root finding on the dense output, and the terminal
+//! event's refinement with real steps (model.md §3.5).
 
-use super::system::Direction;
+use super::estimate::ErrorRows;
+use super::stepper::{rk_step, Workspace};
+use super::system::{Direction, EventSpec, OdeSystem, RhsError};
+use super::tableau::Tableau;
 
 /// An event located by the solver.
 #[derive(Debug, Clone, PartialEq)]
@@ -9,6 +13,165 @@ pub struct EventHit {
     pub index: usize,
     pub t: f64,
     pub y: Vec<f64>,
+}
+
+/// The event functions at the ends of the current step, and the search for
+/// their sign changes on each accepted step.
+pub(crate) struct EventTracker {
+    specs: Vec<EventSpec>,
+    /// g at the step's start and end.
+    g_old: Vec<f64>,
+    g_new: Vec<f64>,
+    g_tmp: Vec<f64>,
+    y_dense: Vec<f64>,
+}
+
+/// One accepted step from (t, y) to t_new of signed size hs; its end values
+/// are in the workspace.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step<'a> {
+    pub(crate) t: f64,
+    pub(crate) t_new: f64,
+    pub(crate) hs: f64,
+    pub(crate) y: &'a [f64],
+}
+
+impl EventTracker {
+    pub(crate) fn new<S: OdeSystem>(sys: &S) -> Self {
+        let specs = sys.event_specs().to_vec();
+        let m = specs.len();
+        Self {
+            specs,
+            g_old: vec![0.0; m],
+            g_new: vec![0.0; m],
+            g_tmp: vec![0.0; m],
+            y_dense: vec![0.0; sys.dim()],
+        }
+    }
+
+    /// g at the initial point.
+    pub(crate) fn start<S: OdeSystem>(&mut self, sys: &mut S, t: f64, y: &[f64]) {
+        if !self.specs.is_empty() {
+            sys.events(t, y, &mut self.g_old);
+        }
+    }
+
+    /// Locate, on the step's dense output, every event whose g changed sign
+    /// over the step; record them in the order met up to and including the
+    /// first terminal one, which is returned (index, time).
+    pub(crate) fn scan<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        ws: &Workspace,
+        step: Step,
+        found: &mut Vec<EventHit>,
+    ) -> Option<(usize, f64)> {
+        if self.specs.is_empty() {
+            return None;
+        }
+        let Step { t, t_new, hs, y } = step;
+        let (dir, h) = (hs.signum(), hs.abs());
+        sys.events(t_new, &ws.y_new, &mut self.g_new);
+        let tol = 4.0 * f64::EPSILON * (t.abs() + h) + 1e-15 * h;
+        let mut hits: Vec<(f64, usize)> = Vec::new();
+        for (i, spec) in self.specs.iter().enumerate() {
+            if !crossed(spec.direction, self.g_old[i], self.g_new[i]) {
+                continue;
+            }
+            let (y_dense, g_tmp) = (&mut self.y_dense, &mut self.g_tmp);
+            let mut g_at = |tt: f64| {
+                ws.dense(t, hs, y, tt, y_dense);
+                sys.events(tt, y_dense, g_tmp);
+                g_tmp[i]
+            };
+            let root = locate(&mut g_at, t, t_new, self.g_old[i], self.g_new[i], tol);
+            hits.push((root, i));
+        }
+        hits.sort_by(|a, b| ((a.0 - b.0) * dir).total_cmp(&0.0));
+        let mut stop: Option<(usize, f64)> = None;
+        for &(tr, i) in &hits {
+            if let Some((_, t_stop)) = stop {
+                if (tr - t_stop) * dir > 0.0 {
+                    break;
+                }
+            }
+            ws.dense(t, hs, y, tr, &mut self.y_dense);
+            found.push(EventHit {
+                index: i,
+                t: tr,
+                y: self.y_dense.clone(),
+            });
+            if self.specs[i].terminal && stop.is_none() {
+                stop = Some((i, tr));
+            }
+        }
+        stop
+    }
+
+    /// g of event `i` at the step's start and end.
+    pub(crate) fn bracket(&self, i: usize) -> (f64, f64) {
+        (self.g_old[i], self.g_new[i])
+    }
+
+    /// The step is taken: its end is the next step's start.
+    pub(crate) fn advance(&mut self) {
+        std::mem::swap(&mut self.g_old, &mut self.g_new);
+    }
+}
+
+/// Root of event `i` on the step with g evaluated on real RK steps of size
+/// τ − t from (t, y) (Illinois on the same bracket as the cubic search).
+/// Leaves y(root) in `ws.y_new`; returns the root (None if a step was not
+/// finite, so the caller keeps the cubic's answer) and the evaluations used.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn refine_terminal<S: OdeSystem>(
+    sys: &mut S,
+    tab: &Tableau,
+    step: Step,
+    w: &[f64],
+    e: &ErrorRows,
+    ws: &mut Workspace,
+    i: usize,
+    (g0, g1): (f64, f64),
+) -> Result<(Option<f64>, usize), (f64, RhsError)> {
+    let Step { t, t_new, y, .. } = step;
+    let n_ev = sys.event_specs().len();
+    let mut g = vec![0.0; n_ev];
+    let mut evals = 0usize;
+    let mut failure: Option<(f64, RhsError)> = None;
+    let mut finite = true;
+    let mut step_to = |sys: &mut S, ws: &mut Workspace, tau: f64| -> bool {
+        evals += tab.stages() - 1;
+        match rk_step(sys, tab, t, tau - t, y, w, e, ws) {
+            Ok(None) => true,
+            Ok(Some(_)) => false,
+            Err(err) => {
+                failure.get_or_insert((tau, err));
+                false
+            }
+        }
+    };
+    let tol = 4.0 * f64::EPSILON * (t.abs() + (t_new - t).abs());
+    let root = locate(
+        |tau| {
+            if !finite || !step_to(sys, ws, tau) {
+                finite = false;
+                return g1; // stop moving the bracket; the result is discarded
+            }
+            sys.events(tau, &ws.y_new, &mut g);
+            g[i]
+        },
+        t,
+        t_new,
+        g0,
+        g1,
+        tol,
+    );
+    let ok = finite && step_to(sys, ws, root);
+    if let Some(f) = failure {
+        return Err(f);
+    }
+    Ok((ok.then_some(root), evals))
 }
 
 /// Did g change sign from g0 to g1 in the requested direction? A start

@@ -8,9 +8,14 @@ mod builtin;
 mod controller;
 mod dense;
 mod driver;
+mod estimate;
 mod events;
 mod norm;
 mod number;
+mod options;
+pub mod order_conditions;
+mod output;
+mod solution;
 mod stepper;
 mod system;
 mod tableau;
@@ -18,11 +23,10 @@ mod tableau;
 pub use builtin::{builtin, builtin_names};
 pub use controller::{Controller, ExponentRule};
 pub use dense::hermite_cubic;
-pub use driver::{
-    solve, solve_fixed, BlindGuard, Options, Propagate, Solution, SolveError, SolveFailure, Status,
-    StepRecord,
-};
+pub use driver::{solve, solve_fixed};
 pub use events::EventHit;
 pub use norm::{Atol, ErrorNorm};
+pub use options::{BlindGuard, Options, Propagate};
+pub use solution::{Solution, SolveError, SolveFailure, Status, StepRecord};
 pub use system::{Direction, EventSpec, OdeSystem, RhsError};
-pub use tableau::{Tableau, TableauError};
+pub use tableau::{ErrorEstimate, Tableau, TableauError};

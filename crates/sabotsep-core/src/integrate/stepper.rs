@@ -2,6 +2,7 @@
 //! eqs. 23-27).
 
 use super::dense::hermite_cubic;
+use super::estimate::ErrorRows;
 use super::system::{OdeSystem, RhsError};
 use super::tableau::Tableau;
 use crate::finite::first_non_finite;
@@ -18,6 +19,8 @@ pub(crate) struct Workspace {
     pub(crate) f_new: Vec<f64>,
     /// h Σ (b_i − b̂_i) k_i, eq. 27.
     pub(crate) err: Vec<f64>,
+    /// h Σ (b_i − b̂₂_i) k_i, for DOP853's combined estimate only.
+    pub(crate) err2: Vec<f64>,
     /// One combination's non-zero terms (stage j, coefficient).
     terms: Vec<(usize, f64)>,
 }
@@ -46,13 +49,14 @@ impl Workspace {
             y_new: vec![0.0; n],
             f_new: vec![0.0; n],
             err: vec![0.0; n],
+            err2: vec![0.0; n],
             terms: Vec::with_capacity(stages),
         }
     }
 }
 
 /// Compute stages 1..s (stage 0 must be in `ws.k[0..n]`), the propagated
-/// solution with weights `w` and the error estimate with weights `e`.
+/// solution with weights `w` and the error vectors of the rows `e`.
 /// Returns the first non-finite component of a stage, if any (the step is
 /// then abandoned).
 #[inline]
@@ -64,7 +68,7 @@ pub(crate) fn rk_step<S: OdeSystem>(
     h: f64,
     y: &[f64],
     w: &[f64],
-    e: &[f64],
+    e: &ErrorRows,
     ws: &mut Workspace,
 ) -> Result<Option<usize>, RhsError> {
     let n = ws.n;
@@ -90,12 +94,24 @@ pub(crate) fn rk_step<S: OdeSystem>(
     ws.terms
         .extend((0..s).filter(|&i| w[i] != 0.0).map(|i| (i, h * w[i])));
     add_terms(&mut ws.y_new, &ws.k, &ws.terms);
-    ws.err.fill(0.0);
-    ws.terms.clear();
-    ws.terms
-        .extend((0..s).filter(|&i| e[i] != 0.0).map(|i| (i, h * e[i])));
-    add_terms(&mut ws.err, &ws.k, &ws.terms);
+    combine(&mut ws.err, &ws.k, h, &e.first, &mut ws.terms);
+    if let Some(second) = &e.second {
+        combine(&mut ws.err2, &ws.k, h, second, &mut ws.terms);
+    }
     Ok(None)
+}
+
+/// out = h Σ_i e_i k_i over the non-zero e_i.
+fn combine(out: &mut [f64], k: &[f64], h: f64, e: &[f64], terms: &mut Vec<(usize, f64)>) {
+    out.fill(0.0);
+    terms.clear();
+    terms.extend(
+        e.iter()
+            .enumerate()
+            .filter(|(_, &ei)| ei != 0.0)
+            .map(|(i, &ei)| (i, h * ei)),
+    );
+    add_terms(out, k, terms);
 }
 
 /// out += Σ_t c_t k_{j_t} for `terms` = [(j_t, c_t)], k stage-major with

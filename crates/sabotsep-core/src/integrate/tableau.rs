@@ -7,6 +7,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use super::number::Coefficient;
+use super::order_conditions::{order_of, MAX_TREE_ORDER};
 
 /// Relative tolerance of the row-sum and weight-sum checks: coefficients are
 /// read as doubles, so exact identities hold only to rounding.
@@ -41,9 +42,19 @@ pub enum TableauError {
     #[error("{weights} sums to {sum}, expected 1")]
     WeightSum { weights: &'static str, sum: f64 },
     #[error(
-        "orders b = {order_b}, bhat = {order_bhat}: expected two different orders of at least 1"
+        "orders b = {order_b}, bhat = {order_bhat}: expected two different orders from 1 to {max}"
     )]
-    Orders { order_b: u32, order_bhat: u32 },
+    Orders {
+        order_b: u32,
+        order_bhat: u32,
+        max: usize,
+    },
+    #[error("declared orders {declared} but the coefficients satisfy the order conditions to {found} (model.md §3.2)")]
+    OrderConditions { declared: String, found: String },
+    #[error("order_embedded_bhat2 = {order}: expected an order of at least 1 below the pair's lower order {lower}")]
+    SecondOrder { order: u32, lower: u32 },
+    #[error("error_rule = \"{rule}\": expected \"difference\" or \"combined_853\" (the latter with bhat2 and order_embedded_bhat2)")]
+    ErrorRule { rule: String },
     #[error("tableau declares fsal but its last stage is not at c = 1 with A's last row equal to b or bhat")]
     Fsal,
     #[error("unknown built-in tableau \"{name}\", expected one of {known}")]
@@ -63,9 +74,28 @@ struct TableauFile {
     a: Vec<Vec<Coefficient>>,
     b: Vec<Coefficient>,
     bhat: Vec<Coefficient>,
+    /// A second embedded solution, for `error_rule = "combined_853"`.
+    bhat2: Option<Vec<Coefficient>>,
+    order_embedded_bhat2: Option<u32>,
+    error_rule: Option<String>,
     #[serde(default)]
     sources: Vec<String>,
 }
+
+/// How a step's local error is estimated from the pair's solutions
+/// (model.md §3.3).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ErrorEstimate {
+    /// The norm of h Σ (b_i − b̂_i) k_i (eq. 27).
+    Difference,
+    /// DOP853's estimate of the higher solution's error from two embedded
+    /// ones: with E₁ = ‖h Σ (b − b̂) k‖ and E₂ = ‖h Σ (b − b̂₂) k‖, err =
+    /// E₁² / √(E₁² + 0.01 E₂²), of order 2(p̂+1) − (p̂₂+1) (HNW I §II.10).
+    Combined853 { bhat2: Vec<f64>, order_bhat2: u32 },
+}
+
+/// The weight given to E₂² in [`ErrorEstimate::Combined853`] (Hairer's code).
+pub(crate) const COMBINED_853_WEIGHT: f64 = 0.01;
 
 /// A validated explicit embedded Runge-Kutta pair.
 ///
@@ -85,6 +115,7 @@ pub struct Tableau {
     order_b: u32,
     order_bhat: u32,
     fsal: bool,
+    estimate: ErrorEstimate,
     /// Σ (b−b̂)_i c_i^k = 0 for every k < stages: blind to t-only components.
     quadrature_blind: bool,
 }
@@ -116,12 +147,7 @@ impl Tableau {
         check_len("A", a_rows.len(), s)?;
         check_len("b", b.len(), s)?;
         check_len("bhat", bhat.len(), s)?;
-        if order_b == 0 || order_bhat == 0 || order_b == order_bhat {
-            return Err(TableauError::Orders {
-                order_b,
-                order_bhat,
-            });
-        }
+        check_orders(order_b, order_bhat)?;
         check_finite("c", &c)?;
         check_finite("b", &b)?;
         check_finite("bhat", &bhat)?;
@@ -173,6 +199,14 @@ impl Tableau {
             let dot: f64 = (0..s).map(|i| (b[i] - bhat[i]) * c[i].powi(k)).sum();
             dot.abs() < 1e-14
         });
+        let found = |w: &[f64], declared: u32| order_of(s, &a, w, declared as usize + 1);
+        let (found_b, found_bhat) = (found(&b, order_b), found(&bhat, order_bhat));
+        if (found_b, found_bhat) != (order_b, order_bhat) {
+            return Err(TableauError::OrderConditions {
+                declared: format!("b = {order_b}, bhat = {order_bhat}"),
+                found: format!("b = {found_b}, bhat = {found_bhat}"),
+            });
+        }
         Ok(Self {
             name: name.to_string(),
             key: key.to_string(),
@@ -185,8 +219,36 @@ impl Tableau {
             order_b,
             order_bhat,
             fsal,
+            estimate: ErrorEstimate::Difference,
             quadrature_blind,
         })
+    }
+
+    /// Use DOP853's combined estimate with a second embedded solution `bhat2`
+    /// of order `order_bhat2`, below both orders of the pair (model.md §3.3).
+    pub fn with_combined_estimate(
+        mut self,
+        bhat2: Vec<f64>,
+        order_bhat2: u32,
+    ) -> Result<Self, TableauError> {
+        check_len("bhat2", bhat2.len(), self.stages)?;
+        check_finite("bhat2", &bhat2)?;
+        check_weight_sum("bhat2", &bhat2)?;
+        if order_bhat2 == 0 || order_bhat2 >= self.lower_order() {
+            return Err(TableauError::SecondOrder {
+                order: order_bhat2,
+                lower: self.lower_order(),
+            });
+        }
+        let found = order_of(self.stages, &self.a, &bhat2, order_bhat2 as usize + 1);
+        if found != order_bhat2 {
+            return Err(TableauError::OrderConditions {
+                declared: format!("bhat2 = {order_bhat2}"),
+                found: format!("bhat2 = {found}"),
+            });
+        }
+        self.estimate = ErrorEstimate::Combined853 { bhat2, order_bhat2 };
+        Ok(self)
     }
 
     /// Parse a JSON table with the keys of the shipped files.
@@ -244,7 +306,7 @@ impl Tableau {
                 .map(|(i, row)| values(&format!("A[{i}]"), row))
                 .collect::<Result<Vec<_>, _>>()?;
         let key = f.key.unwrap_or_else(|| f.name.clone());
-        Self::new(
+        let tableau = Self::new(
             &f.name,
             &key,
             &f.sources.join("; "),
@@ -255,7 +317,16 @@ impl Tableau {
             f.order_main_b,
             f.order_embedded_bhat,
             f.fsal,
-        )
+        )?;
+        match (f.error_rule.as_deref(), f.bhat2, f.order_embedded_bhat2) {
+            (None | Some("difference"), None, None) => Ok(tableau),
+            (Some("combined_853"), Some(bhat2), Some(order)) => {
+                tableau.with_combined_estimate(values("bhat2", &bhat2)?, order)
+            }
+            (rule, _, _) => Err(TableauError::ErrorRule {
+                rule: rule.unwrap_or("difference").to_string(),
+            }),
+        }
     }
 
     pub fn name(&self) -> &str {
@@ -312,6 +383,20 @@ impl Tableau {
             &self.b
         }
     }
+    pub fn estimate(&self) -> &ErrorEstimate {
+        &self.estimate
+    }
+    /// The order k of the local error estimate used with the higher
+    /// solution propagated: err = O(h^k), so the controller's exponent is
+    /// 1/k (q + 1 for a plain difference; 8 for DOP853's combination).
+    pub fn estimate_order(&self) -> u32 {
+        match &self.estimate {
+            ErrorEstimate::Difference => self.lower_order() + 1,
+            ErrorEstimate::Combined853 { order_bhat2, .. } => {
+                2 * (self.lower_order() + 1) - (order_bhat2 + 1)
+            }
+        }
+    }
     /// Last stage is at c = 1 with A's last row equal to b or to b̂.
     pub fn fsal(&self) -> bool {
         self.fsal
@@ -325,6 +410,21 @@ impl Tableau {
     /// t alone (model.md §3.6): Fehlberg 5(6) and up.
     pub fn quadrature_blind(&self) -> bool {
         self.quadrature_blind
+    }
+}
+
+fn check_orders(order_b: u32, order_bhat: u32) -> Result<(), TableauError> {
+    // The next order must be checkable too (model.md §3.2).
+    let max = MAX_TREE_ORDER - 1;
+    let in_range = |o: u32| o >= 1 && o as usize <= max;
+    if in_range(order_b) && in_range(order_bhat) && order_b != order_bhat {
+        Ok(())
+    } else {
+        Err(TableauError::Orders {
+            order_b,
+            order_bhat,
+            max,
+        })
     }
 }
 
