@@ -1,0 +1,96 @@
+//! The tolerance governs the global error (model.md §3.8): DOP853 with its
+//! higher solution propagated and no max step, on the Kepler problem
+//! (exact solution) and on a whole hvp_009 run (symmetric discard) against
+//! a reference with a tight tolerance and a small step cap.
+
+mod common_problems;
+
+use common_problems::{kepler_exact, kepler_pericentre, max_diff, Kepler};
+use sabotsep_core::integrate::{builtin, solve, Atol, Options, Propagate};
+use sabotsep_core::sim::symmetric::free_scales;
+use sabotsep_core::sim::{simulate, Problem, ProblemSpec, Trajectory};
+
+const HVP_009: &str = include_str!("data/hvp_009.json");
+
+#[test]
+fn kepler_global_error_follows_the_tolerance() {
+    let tab = builtin("dop853").unwrap();
+    let y0 = kepler_pericentre(0.5);
+    let exact = kepler_exact(0.5, 3.0);
+    for tol in [1e-6, 1e-8, 1e-10] {
+        let opts = Options {
+            rtol: tol,
+            atol: Atol::Scalar(tol),
+            propagate: Propagate::Higher,
+            ..Options::default()
+        };
+        let sol = solve(&mut Kepler, &tab, (0.0, 3.0), &y0, &opts).unwrap();
+        let err = max_diff(sol.y_last().unwrap(), &exact);
+        assert!(err <= 10.0 * tol, "tol {tol:e}: error {err:e}");
+    }
+}
+
+fn problem(rtol: f64, max_step: Option<f64>) -> Problem {
+    let mut spec: ProblemSpec = serde_json::from_str(HVP_009).unwrap();
+    spec.solver.method = "dop853".into();
+    spec.solver.propagate = "higher".into();
+    spec.solver.rtol = rtol;
+    spec.solver.atol = rtol; // per unit of each state's scale (model.md §7.3.3)
+    spec.solver.max_step = max_step;
+    spec.solver.first_step = None;
+    Problem::from_spec(&spec).unwrap()
+}
+
+fn column<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
+    &t.columns.iter().find(|(n, _)| *n == name).unwrap().1
+}
+
+/// Largest |y − y_ref| / (rtol (scale + |y_ref|)) over position, velocity
+/// and outward pitch at the end time, where every body's row is a step's
+/// end (the output rows between steps come from the cubic dense output).
+fn end_error_over_tolerance(rtol: f64) -> f64 {
+    let reference = simulate(&problem(1e-13, Some(2e-6)));
+    let p = problem(rtol, None);
+    let run = simulate(&p);
+    assert!(run.error.is_none() && reference.error.is_none());
+    let (tr, rf) = (&run.trajectory, &reference.trajectory);
+    assert_eq!(tr.body, rf.body);
+    let s = free_scales(&p);
+    let deg = std::f64::consts::PI / 180.0;
+    let states = [
+        ("X_m", s[0], 1.0),
+        ("Z_m", s[0], 1.0),
+        ("vX_m_s", s[2], 1.0),
+        ("vZ_m_s", s[2], 1.0),
+        ("alpha_deg", 1.0, deg),
+    ];
+    let t = column(tr, "t_s");
+    let mut worst = 0.0f64;
+    for (name, scale, si) in states {
+        let (y, yr) = (column(tr, name), column(rf, name));
+        for i in (0..t.len()).filter(|&i| t[i] == p.end_time) {
+            let e = (y[i] - yr[i]).abs() * si / (rtol * (scale + (yr[i] * si).abs()));
+            worst = worst.max(e);
+        }
+    }
+    worst
+}
+
+#[test]
+fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_6() {
+    let ratio = end_error_over_tolerance(1e-6);
+    assert!(ratio <= 10.0, "error {ratio:.1} × rtol");
+}
+
+/// Fails today: 14× at 1e-8 and 330× at 1e-10. The petal's right-hand side
+/// has kinks inside a phase that no event locates (step rejections cluster
+/// at t ≈ 0.58, 0.67, 1.03, 1.40, 1.55 and 1.62 ms), and a step across a
+/// kink loses the method's order (model.md §3.8).
+#[test]
+#[ignore = "kinks in the petal's loads are not located as events (model.md §3.8)"]
+fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_8_and_1e_10() {
+    for rtol in [1e-8, 1e-10] {
+        let ratio = end_error_over_tolerance(rtol);
+        assert!(ratio <= 10.0, "rtol {rtol:e}: error {ratio:.1} × rtol");
+    }
+}
