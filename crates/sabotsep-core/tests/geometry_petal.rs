@@ -360,3 +360,46 @@ fn spec_reads_from_json_and_refuses_unknown_fields() {
     let extra_face = JSON.replacen("\"radial\": 0.0128", "\"radial\": 0.0128, \"x\": 0", 1);
     assert!(serde_json::from_str::<PetalSpec>(&extra_face).is_err());
 }
+
+/// A profile that does not close is refused, naming the fields and the gap
+/// (model.md §5.1); the outer length that closes it is given.
+#[test]
+fn a_profile_that_does_not_close_is_refused() {
+    let closed = PetalGeometry::new(&hvp_009()).unwrap();
+    for outer_ft in [0.001, 0.3, 3.0] {
+        let mut spec = hvp_009();
+        spec.outer_length = outer_ft * FT;
+        let err = PetalGeometry::new(&spec).unwrap_err();
+        let GeometryError::ProfileNotClosed {
+            gap,
+            allowed,
+            closing_outer_length,
+            ..
+        } = err
+        else {
+            panic!("{outer_ft} ft: {err}")
+        };
+        // the gap is the change of outer length plus the data's own 0.19 mm
+        let expected = (outer_ft - 0.34167) * FT + closed.base_closure_mismatch;
+        assert!((gap - expected).abs() < 1e-9, "{gap} vs {expected}");
+        assert!((allowed - 0.005 * 0.3125 * FT).abs() < 1e-12);
+        let closing = 0.34167 * FT - closed.base_closure_mismatch;
+        assert!((closing_outer_length - closing).abs() < 1e-9);
+        let msg = err.to_string();
+        for field in [
+            "base_angle",
+            "underside_length",
+            "outer_length",
+            "scoop_radii",
+        ] {
+            assert!(msg.contains(field), "{msg}");
+        }
+    }
+    // the base angle closes the profile as much as the lengths do
+    let mut spec = hvp_009();
+    spec.base_angle = 120f64.to_radians();
+    assert!(matches!(
+        PetalGeometry::new(&spec),
+        Err(GeometryError::ProfileNotClosed { .. })
+    ));
+}

@@ -10,6 +10,20 @@ pub enum GeometryError {
     NotFinite { field: &'static str, value: f64 },
     #[error("{field} must be positive, got {value}")]
     NotPositive { field: &'static str, value: f64 },
+    #[error(
+        "the petal profile does not close: the base cone (base_angle, from underside_length at \
+         scoop_radii[0] out to the last scoop radius) ends at z = {base_end} m but the outer \
+         surface (outer_length aft of the lip) ends at z = {outer_end} m, a gap of {gap} m \
+         beyond the {allowed} m allowed (0.5 % of underside_length); outer_length = \
+         {closing_outer_length} m would close it"
+    )]
+    ProfileNotClosed {
+        gap: f64,
+        allowed: f64,
+        base_end: f64,
+        outer_end: f64,
+        closing_outer_length: f64,
+    },
     #[error("petal count must be at least 2, got {0}")]
     TooFewPetals(usize),
     #[error("give the petal count or the half-angle (or both), got neither")]

@@ -13,6 +13,11 @@ use std::f64::consts::PI;
 /// Relative tolerance for φo = π/n.
 const HALF_ANGLE_TOLERANCE: f64 = 1e-9;
 
+/// Largest gap between the base cone's outer edge and the outer surface's
+/// aft end, as a fraction of the underside length (model.md §5.1): the
+/// paper's sabots close to 0.2 % (HVP_009, 0.19 mm of 95 mm).
+pub const CLOSURE_TOLERANCE: f64 = 0.005;
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct PetalGeometry {
     /// Number of petals n.
@@ -88,6 +93,16 @@ impl PetalGeometry {
             outward_sign: -1.0,
         };
         let base_closure_mismatch = base.z1() - outer.z0;
+        let allowed = CLOSURE_TOLERANCE * underside_length;
+        if !(base_closure_mismatch.abs() <= allowed) {
+            return Err(GeometryError::ProfileNotClosed {
+                gap: base_closure_mismatch,
+                allowed,
+                base_end: base.z1(),
+                outer_end: outer.z0,
+                closing_outer_length: z_lip - base.z1(),
+            });
+        }
 
         let side_faces = spec
             .side_faces
