@@ -55,7 +55,7 @@ def test_presets_differ_where_the_paper_says(hvp_009):
 
 
 def test_a_failed_integration_keeps_what_it_computed():
-    result = sabotsep.simulate("hvp_009", {"solver.max_steps": 5})
+    result = sabotsep.simulate("hvp_009", {"solver.max_steps": 5, "solver.max_step": "1e-4 s"})
     assert result.error is not None and "step" in result.error
     petal = result.body("petal1")
     assert 0 < petal["t_s"].iloc[-1] < 2.25e-3

@@ -382,7 +382,8 @@ class Solver(_Section):
     rtol: float = Field(default=1e-5, gt=0.0)
     atol: float = Field(default=1e-8, gt=0.0)
     first_step: PositiveTime = Field(default_factory=lambda: Quantity(5e-5, "s"))
-    max_step: PositiveTime = Field(default_factory=lambda: Quantity(1e-4, "s"))
+    # None: no cap, the tolerance alone sets the step (model.md §3.8).
+    max_step: PositiveTime | None = None
     output_interval: PositiveTime = Field(default_factory=lambda: Quantity(1e-5, "s"))
     end_time: PositiveTime | None = None
     end_distance: PositiveLength | None = None
@@ -405,7 +406,9 @@ class Solver(_Section):
             raise FieldError(("end_time",), "give end_time or end_distance, not both")
         if self.end_time is None and self.end_distance is None:
             object.__setattr__(self, "end_time", parse_quantity(DEFAULT_END_TIME, "time"))
-        if to_si(self.first_step, "time") > to_si(self.max_step, "time"):
+        if self.max_step is not None and to_si(self.first_step, "time") > to_si(
+            self.max_step, "time"
+        ):
             raise FieldError(
                 ("first_step",),
                 f"first_step '{display_quantity(self.first_step)}' exceeds max_step "
@@ -677,7 +680,7 @@ class Case(_Section):
                 "rtol": sol.rtol,
                 "atol": sol.atol,
                 "first_step": to_si(sol.first_step, "time"),
-                "max_step": to_si(sol.max_step, "time"),
+                "max_step": None if sol.max_step is None else to_si(sol.max_step, "time"),
                 "output_interval": to_si(sol.output_interval, "time"),
                 "end_time": end_time,
                 "max_steps": sol.max_steps,

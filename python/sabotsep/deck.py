@@ -31,8 +31,6 @@ LAYOUTS = ("original", "modified")
 # Deck units per case quantity (READING-THE-PAPER §1: ft, slug, s, lbf/ft², deg).
 FT, SLUG, SEC, DEG = "ft", "slug", "s", "deg"
 INERTIA, PRESSURE, DENSITY, SPEED = "slug*ft**2", "lbf/ft**2", "slug/ft**3", "ft/s"
-# The default the case layer would take for max_step (docs/case.md).
-DEFAULT_MAX_STEP_S = 1e-4
 
 
 @dataclass(frozen=True)
@@ -117,9 +115,6 @@ def deck_to_case(deck: Deck, name: str, side_faces_from: Case | None = None) -> 
         "output_interval": _q(v["output_interval"], SEC),
         "end_time": _q(v["end_time"] - v["start_time"], SEC),
     }
-    if v["first_step"] > DEFAULT_MAX_STEP_S:
-        solver["max_step"] = solver["first_step"]
-        notes.append("solver.max_step = first_step (the deck's first step exceeds 1e-4 s)")
     if v["start_time"] != 0.0:
         notes.append("the deck starts at t != 0: end_time is the run's duration")
     source = "legacy AVCO input deck (Guillot & Reinecke 1995, §6, Table 1)"

@@ -181,10 +181,10 @@ def figure9_html(study: Study, figures: dict[str, Path]) -> str:
         + _figure(figures["figure9b"], "Figure 9b: angular displacement by scheme")
         + spread
         + "<h3>Steps taken</h3>"
-        "<p>The comparison runs lift the case's largest step "
-        f"({escape(fig9.case_max_step)}) to the run's length, so that the controller alone "
-        "sets the step; the column before the paper's gives the accepted steps with the "
-        "case's largest step, which then binds for every scheme.</p>"
+        "<p>The comparison runs set the largest step to the run's length, so that the "
+        "controller alone sets the step; the column before the paper's gives the accepted "
+        f"steps with a largest step of {escape(fig9.case_max_step)}, which then binds for "
+        "every scheme.</p>"
         + steps
         + _figure(figures["figure9c"], "Figure 9: steps taken, here and in the paper")
         + "<p>Supplement: accepted (rejected) steps at tighter tolerances, atol scaled with "

@@ -60,6 +60,9 @@ class Scheme:
 
 
 FIGURE9_CASE = "hvp_009"
+# The largest step of the "capped" runs: the case layer's default before the
+# tolerance alone set the step (model.md §3.8).
+FIGURE9_CAP = "1e-4 s"
 FIGURE9_SCHEMES = (
     Scheme("old_rkf56", "old 5th order, doubling/halving", "rkf56", "halving", 189),
     Scheme("new_rkf23", "new 2nd order", "rkf23", "standard", 125),
@@ -151,7 +154,7 @@ class Figure9:
     """The six schemes on one case. `runs` is the comparison itself: the case's
     tolerance with the largest step lifted to the run's length, so that the
     controller alone sets the step (docs/report.md §Figure 9). `capped` are the same
-    schemes with the case's own largest step; `sweep` the step counts at tighter
+    schemes with a largest step of FIGURE9_CAP; `sweep` the step counts at tighter
     tolerances."""
 
     runs: list[tuple[Scheme, Run]]
@@ -210,7 +213,7 @@ def figure9() -> Figure9:
     core_solver = case.core_dict()["solver"]
     lifted = {"solver.max_step": f"{core_solver['end_time']!r} s"}
     runs = _schemes("free", lifted)
-    capped = _schemes("capped", {})
+    capped = _schemes("capped", {"solver.max_step": FIGURE9_CAP})
     ratio = solver["atol"] / solver["rtol"]
     sweep = [(solver["rtol"], runs)] + [
         (
@@ -228,7 +231,7 @@ def figure9() -> Figure9:
         runs,
         capped,
         sweep,
-        f"{core_solver['max_step']:g} s",
+        FIGURE9_CAP,
         spread_dr,
         spread_alpha,
         max(float(np.abs(c.dr_m).max()) for c in curves),
