@@ -2,8 +2,12 @@
 
 mod common_problems;
 
-use common_problems::{Ball, Exponential, Kepler, Oscillator};
-use sabotsep_core::integrate::{builtin, solve, Atol, Direction, EventSpec, Options, Status};
+use common_problems::{
+    kepler_exact, kepler_pericentre, max_diff, Ball, Exponential, Kepler, Oscillator,
+};
+use sabotsep_core::integrate::{
+    builtin, solve, Atol, Direction, EventSpec, Options, Propagate, Status,
+};
 
 fn tight(tol: f64) -> Options {
     Options {
@@ -317,4 +321,52 @@ fn failed_refinement_keeps_the_steps_own_cubic() {
     );
     let last = &sol.y[sol.y.len() - 2..];
     assert_eq!(last, hit.y.as_slice());
+}
+
+/// Largest dense-output error on Kepler (e = 0.5, t ∈ [0, 3]) with steps of
+/// exactly h (loose tolerance, h_max = h), sampled at 10 points per step
+/// inside each step.
+fn kepler_dense_error(propagate: Propagate, h: f64) -> f64 {
+    let tab = builtin("dop853").unwrap();
+    let steps = (3.0 / h).round() as usize;
+    let t_eval: Vec<f64> = (0..steps * 10)
+        .map(|i| (i as f64 + 0.5) * h / 10.0)
+        .collect();
+    let opts = Options {
+        rtol: 1.0,
+        atol: Atol::Scalar(1.0),
+        h0: Some(h),
+        h_max: h,
+        propagate,
+        t_eval: Some(t_eval.clone()),
+        ..Options::default()
+    };
+    let y0 = kepler_pericentre(0.5);
+    let sol = solve(&mut Kepler, &tab, (0.0, 3.0), &y0, &opts).unwrap();
+    assert!(
+        sol.n_rejected == 0 && sol.n_steps <= steps + 1,
+        "{} steps",
+        sol.n_steps
+    );
+    t_eval
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| max_diff(sol.y_at(i), &kepler_exact(0.5, t)))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn dop853_continuous_extension_has_order_seven() {
+    // Carrying the order-8 solution, DOP853's own interpolant (local error
+    // O(h^8)) is used; carrying the order-5 one, the cubic Hermite (O(h^4)).
+    let order = |p: Propagate| {
+        let (coarse, fine) = (kepler_dense_error(p, 0.1), kepler_dense_error(p, 0.05));
+        ((coarse / fine).log2(), fine)
+    };
+    let (extended, e_ext) = order(Propagate::Higher);
+    let (cubic, e_cubic) = order(Propagate::Lower);
+    println!("extended {extended:.2} ({e_ext:.1e}), cubic {cubic:.2} ({e_cubic:.1e})");
+    assert!(extended > 6.5, "continuous extension order {extended:.2}");
+    assert!(cubic > 3.5 && cubic < 5.0, "cubic order {cubic:.2}");
+    assert!(e_ext < 1e-3 * e_cubic);
 }

@@ -46,9 +46,10 @@ fn column<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
 }
 
 /// Largest |y − y_ref| / (rtol (scale + |y_ref|)) over position, velocity
-/// and outward pitch at the end time, where every body's row is a step's
-/// end (the output rows between steps come from the cubic dense output).
-fn end_error_over_tolerance(rtol: f64) -> f64 {
+/// and outward pitch: at the end time, where every body's row is a step's
+/// end, and over all output rows (between steps: DOP853's continuous
+/// extension).
+fn error_over_tolerance(rtol: f64) -> (f64, f64) {
     let reference = simulate(&problem(1e-13, Some(2e-6)));
     let p = problem(rtol, None);
     let run = simulate(&p);
@@ -65,21 +66,29 @@ fn end_error_over_tolerance(rtol: f64) -> f64 {
         ("alpha_deg", 1.0, deg),
     ];
     let t = column(tr, "t_s");
-    let mut worst = 0.0f64;
+    let (mut at_end, mut anywhere) = (0.0f64, 0.0f64);
     for (name, scale, si) in states {
         let (y, yr) = (column(tr, name), column(rf, name));
-        for i in (0..t.len()).filter(|&i| t[i] == p.end_time) {
+        for i in 0..t.len() {
             let e = (y[i] - yr[i]).abs() * si / (rtol * (scale + (yr[i] * si).abs()));
-            worst = worst.max(e);
+            anywhere = anywhere.max(e);
+            if t[i] == p.end_time {
+                at_end = at_end.max(e);
+            }
         }
     }
-    worst
+    println!("rtol {rtol:e}: end {at_end:.2}x, all rows {anywhere:.2}x");
+    (at_end, anywhere)
 }
 
 #[test]
 fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_6() {
-    let ratio = end_error_over_tolerance(1e-6);
-    assert!(ratio <= 10.0, "error {ratio:.1} × rtol");
+    let (at_end, anywhere) = error_over_tolerance(1e-6);
+    assert!(at_end <= 10.0, "error {at_end:.1} × rtol at the end");
+    assert!(
+        anywhere <= 10.0,
+        "error {anywhere:.1} × rtol on the output rows"
+    );
 }
 
 /// Fails today: 14× at 1e-8 and 330× at 1e-10. The petal's right-hand side
@@ -90,7 +99,7 @@ fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_6() {
 #[ignore = "kinks in the petal's loads are not located as events (model.md §3.8)"]
 fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_8_and_1e_10() {
     for rtol in [1e-8, 1e-10] {
-        let ratio = end_error_over_tolerance(rtol);
-        assert!(ratio <= 10.0, "rtol {rtol:e}: error {ratio:.1} × rtol");
+        let (at_end, anywhere) = error_over_tolerance(rtol);
+        assert!(at_end.max(anywhere) <= 10.0, "rtol {rtol:e}");
     }
 }

@@ -94,7 +94,7 @@ impl PetalGeometry {
         };
         let base_closure_mismatch = base.z1() - outer.z0;
         let allowed = CLOSURE_TOLERANCE * underside_length;
-        if !(base_closure_mismatch.abs() <= allowed) {
+        if base_closure_mismatch.abs() > allowed {
             return Err(GeometryError::ProfileNotClosed {
                 gap: base_closure_mismatch,
                 allowed,

@@ -48,7 +48,6 @@ pub fn solve<S: OdeSystem>(
     }
     let (t0, t_end) = t_span;
     let dir = (t_end - t0).signum();
-    let s = tab.stages();
     let w = propagated(tab, opts.propagate).to_vec();
     let e = ErrorRows::new(tab, opts.propagate);
     let fsal_reuse = tab.last_stage_is_end(&w);
@@ -61,9 +60,10 @@ pub fn solve<S: OdeSystem>(
         opts.fac_min,
         opts.fac_max,
     );
-    let mut ws = Workspace::new(s, n);
+    let mut ws = Workspace::for_tableau(tab, n, opts.propagate == Propagate::Higher);
     let mut y = y0.to_vec();
     let mut events = EventTracker::new(sys);
+    let interpolates = !sys.event_specs().is_empty() || opts.t_eval.is_some();
     let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
 
     let mut t = t0;
@@ -158,6 +158,12 @@ pub fn solve<S: OdeSystem>(
         }
         sol.n_steps += 1;
 
+        if interpolates {
+            match ws.extend(sys, t, hs, &y) {
+                Ok(evals) => sol.n_fevals += evals,
+                Err(source) => return Err(fail(SolveError::Rhs { t, source }, sol)),
+            }
+        }
         let step = Step {
             t,
             t_new,

@@ -30,7 +30,7 @@ impl ErrorRows {
         }
     }
 
-    /// None: no estimate at all (fixed steps).
+    /// Zero weights: fixed steps estimate nothing.
     pub(crate) fn none(stages: usize) -> Self {
         Self {
             first: vec![0.0; stages],

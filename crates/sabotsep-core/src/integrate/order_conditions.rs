@@ -70,19 +70,13 @@ fn multisets(
     }
 }
 
-/// The stage coefficients of one tableau: A (row-major s×s, strictly lower).
-pub(crate) struct Stages<'a> {
-    pub(crate) s: usize,
-    pub(crate) a: &'a [f64],
-}
-
 /// Elementary weights Φ(t) (a vector over the stages) of every tree up to
-/// `max_order`: Φ(leaf) = 1, Φ(t) = Π_subtrees A·Φ(subtree). With
-/// `magnitude`, |A| replaces A: Σ|w|Φ_{|A|} bounds the residual's rounding.
-fn elementary_weights(st: &Stages, max_order: usize, magnitude: bool) -> Vec<Vec<f64>> {
-    let s = st.s;
+/// `max_order` for the s-stage A (row-major s×s, strictly lower):
+/// Φ(leaf) = 1, Φ(t) = Π_subtrees A·Φ(subtree). With `magnitude`, |A|
+/// replaces A: Σ|w|Φ_{|A|} bounds the residual's rounding.
+fn elementary_weights(s: usize, a: &[f64], max_order: usize, magnitude: bool) -> Vec<Vec<f64>> {
     let coef = |i: usize, j: usize| {
-        let v = st.a[i * s + j];
+        let v = a[i * s + j];
         if magnitude {
             v.abs()
         } else {
@@ -114,9 +108,8 @@ fn elementary_weights(st: &Stages, max_order: usize, magnitude: bool) -> Vec<Vec
 /// 64 ε (1 + Σ|w| Φ_{|A|}(t)); index 0 is unused. Below 1 the order's
 /// conditions hold.
 pub fn scaled_residuals(s: usize, a: &[f64], w: &[f64], max_order: usize) -> Vec<f64> {
-    let st = Stages { s, a };
-    let phi = elementary_weights(&st, max_order, false);
-    let phi_abs = elementary_weights(&st, max_order, true);
+    let phi = elementary_weights(s, a, max_order, false);
+    let phi_abs = elementary_weights(s, a, max_order, true);
     let mut scaled = vec![0.0f64; max_order + 1];
     for ((tree, p), pa) in rooted_trees().iter().zip(&phi).zip(&phi_abs) {
         let sum: f64 = w.iter().zip(p).map(|(x, y)| x * y).sum();

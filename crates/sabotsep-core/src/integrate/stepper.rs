@@ -4,7 +4,7 @@
 use super::dense::hermite_cubic;
 use super::estimate::ErrorRows;
 use super::system::{OdeSystem, RhsError};
-use super::tableau::Tableau;
+use super::tableau::{ExtendedDense, Tableau};
 use crate::finite::first_non_finite;
 
 /// Stage and solution buffers, allocated once per solve.
@@ -23,6 +23,20 @@ pub(crate) struct Workspace {
     pub(crate) err2: Vec<f64>,
     /// One combination's non-zero terms (stage j, coefficient).
     terms: Vec<(usize, f64)>,
+    /// DOP853's continuous extension, when the higher solution is carried.
+    extended: Option<Extended>,
+}
+
+/// Buffers of the continuous extension (model.md §3.5).
+#[derive(Debug, Clone)]
+pub(crate) struct Extended {
+    table: ExtendedDense,
+    /// All stages of the step, stage-major: the s stages, f(t+h, y_new), the extras.
+    k: Vec<f64>,
+    /// h Σ_j d_qj k_j for the four rows q.
+    r: Vec<f64>,
+    /// The step whose extension `r` holds (t, signed h); None: use the cubic.
+    ready: Option<(f64, f64)>,
 }
 
 impl Workspace {
@@ -30,6 +44,11 @@ impl Workspace {
     /// signed size `hs` from (t, y) whose end values this workspace holds.
     pub(crate) fn dense(&self, t: f64, hs: f64, y: &[f64], tt: f64, out: &mut [f64]) {
         let theta = (tt - t) / hs;
+        if let Some(ext) = &self.extended {
+            if ext.ready == Some((t, hs)) {
+                return self.dense_extended(ext, theta, hs, y, out);
+            }
+        }
         hermite_cubic(
             theta,
             hs,
@@ -39,6 +58,90 @@ impl Workspace {
             &self.f_new,
             out,
         );
+    }
+
+    /// DOP853's interpolant (HNW I §II.10, the code's CONTD8): with
+    /// r₁ = y, r₂ = y₁ − y, r₃ = h f₀ − r₂, r₄ = r₂ − h f₁ − r₃ and r₅..r₈
+    /// the d rows, u(θ) = r₁ + θ(r₂ + θ'(r₃ + θ(r₄ + θ'(r₅ + θ(r₆ + θ'(r₇ + θ r₈)))))),
+    /// θ' = 1 − θ.
+    fn dense_extended(&self, ext: &Extended, theta: f64, hs: f64, y: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let th1 = 1.0 - theta;
+        let r = |q: usize, i: usize| ext.r[q * n + i];
+        for i in 0..n {
+            let r2 = self.y_new[i] - y[i];
+            let r3 = hs * self.k[i] - r2;
+            let r4 = r2 - hs * self.f_new[i] - r3;
+            let tail = r(2, i) + theta * r(3, i);
+            let tail = r(1, i) + th1 * tail;
+            let tail = r(0, i) + theta * tail;
+            let tail = r4 + th1 * tail;
+            let tail = r3 + theta * tail;
+            out[i] = y[i] + theta * (r2 + th1 * tail);
+        }
+    }
+
+    /// Form the continuous extension of the accepted step (t, signed hs)
+    /// from y, whose stages and f(t+h, y_new) this workspace holds: the
+    /// extra stages, then the d rows. A non-finite extra stage leaves the
+    /// step on the cubic. Returns the evaluations used.
+    pub(crate) fn extend<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        hs: f64,
+        y: &[f64],
+    ) -> Result<usize, RhsError> {
+        let n = self.n;
+        let Some(ext) = self.extended.as_mut() else {
+            return Ok(0);
+        };
+        ext.ready = None;
+        let s = self.k.len() / n;
+        ext.k[..s * n].copy_from_slice(&self.k);
+        ext.k[s * n..(s + 1) * n].copy_from_slice(&self.f_new);
+        let mut evals = 0;
+        for (m, (&cm, row)) in ext.table.c.iter().zip(&ext.table.a).enumerate() {
+            self.y_stage.copy_from_slice(y);
+            self.terms.clear();
+            self.terms.extend(
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, &a)| a != 0.0)
+                    .map(|(j, &a)| (j, hs * a)),
+            );
+            add_terms(&mut self.y_stage, &ext.k, &self.terms);
+            let j = s + 1 + m;
+            let (_, rest) = ext.k.split_at_mut(j * n);
+            let kj = &mut rest[..n];
+            sys.rhs(t + cm * hs, &self.y_stage, kj)?;
+            evals += 1;
+            if first_non_finite(kj).is_some() {
+                return Ok(evals);
+            }
+        }
+        for (q, d) in ext.table.d.iter().enumerate() {
+            let rq = &mut ext.r[q * n..(q + 1) * n];
+            combine(rq, &ext.k, hs, d, &mut self.terms);
+        }
+        ext.ready = Some((t, hs));
+        Ok(evals)
+    }
+
+    /// With the continuous extension of `tab` when it has one and `higher`
+    /// (the solution it interpolates) is carried.
+    pub(crate) fn for_tableau(tab: &Tableau, n: usize, higher: bool) -> Self {
+        let mut ws = Self::new(tab.stages(), n);
+        if let (Some(table), true) = (tab.extended_dense(), higher) {
+            let all = tab.stages() + 1 + table.c.len();
+            ws.extended = Some(Extended {
+                table: table.clone(),
+                k: vec![0.0; all * n],
+                r: vec![0.0; 4 * n],
+                ready: None,
+            });
+        }
+        ws
     }
 
     pub(crate) fn new(stages: usize, n: usize) -> Self {
@@ -51,6 +154,7 @@ impl Workspace {
             err: vec![0.0; n],
             err2: vec![0.0; n],
             terms: Vec::with_capacity(stages),
+            extended: None,
         }
     }
 }

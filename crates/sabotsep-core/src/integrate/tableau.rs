@@ -51,6 +51,8 @@ pub enum TableauError {
     },
     #[error("declared orders {declared} but the coefficients satisfy the order conditions to {found} (model.md §3.2)")]
     OrderConditions { declared: String, found: String },
+    #[error("dense_output.rule = \"{rule}\": expected \"dop853\"")]
+    DenseRule { rule: String },
     #[error("order_embedded_bhat2 = {order}: expected an order of at least 1 below the pair's lower order {lower}")]
     SecondOrder { order: u32, lower: u32 },
     #[error("error_rule = \"{rule}\": expected \"difference\" or \"combined_853\" (the latter with bhat2 and order_embedded_bhat2)")]
@@ -78,8 +80,33 @@ struct TableauFile {
     bhat2: Option<Vec<Coefficient>>,
     order_embedded_bhat2: Option<u32>,
     error_rule: Option<String>,
+    dense_output: Option<DenseFile>,
     #[serde(default)]
     sources: Vec<String>,
+}
+
+/// The `dense_output` table of a file.
+#[derive(Debug, Deserialize)]
+struct DenseFile {
+    rule: String,
+    c: Vec<Coefficient>,
+    #[serde(rename = "A")]
+    a: Vec<Vec<Coefficient>>,
+    d: Vec<Vec<Coefficient>>,
+}
+
+/// DOP853's continuous extension of order 7 (HNW I §II.6 and the code of
+/// §II.10; model.md §3.5): after an accepted step of s stages, stage s is
+/// f(t+h, y_new) and the extra stages s+1.. are formed like any other; the
+/// four rows `d` weight all of them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExtendedDense {
+    /// c of the extra stages.
+    pub c: Vec<f64>,
+    /// Row m lists the coefficients on stages 0..s+m (s + 1 + m entries).
+    pub a: Vec<Vec<f64>>,
+    /// Four rows over all s + 1 + extra stages.
+    pub d: Vec<Vec<f64>>,
 }
 
 /// How a step's local error is estimated from the pair's solutions
@@ -116,6 +143,7 @@ pub struct Tableau {
     order_bhat: u32,
     fsal: bool,
     estimate: ErrorEstimate,
+    dense: Option<ExtendedDense>,
     /// Σ (b−b̂)_i c_i^k = 0 for every k < stages: blind to t-only components.
     quadrature_blind: bool,
 }
@@ -220,8 +248,38 @@ impl Tableau {
             order_bhat,
             fsal,
             estimate: ErrorEstimate::Difference,
+            dense: None,
             quadrature_blind,
         })
+    }
+
+    /// Add DOP853's continuous extension (model.md §3.5); checked for
+    /// shapes, finiteness and row sums like the main stages.
+    pub fn with_extended_dense(mut self, dense: ExtendedDense) -> Result<Self, TableauError> {
+        let s = self.stages;
+        let extra = dense.c.len();
+        check_finite("dense_output.c", &dense.c)?;
+        check_len("dense_output.A", dense.a.len(), extra)?;
+        for (m, row) in dense.a.iter().enumerate() {
+            check_len(&format!("dense_output.A[{m}]"), row.len(), s + 1 + m)?;
+            check_finite("dense_output.A", row)?;
+            let row_sum: f64 = row.iter().sum();
+            let scale: f64 = 1.0 + row.iter().map(|v| v.abs()).sum::<f64>();
+            if (row_sum - dense.c[m]).abs() > SUM_TOL * scale {
+                return Err(TableauError::RowSum {
+                    index: s + 1 + m,
+                    c: dense.c[m],
+                    row_sum,
+                });
+            }
+        }
+        check_len("dense_output.d", dense.d.len(), 4)?;
+        for (q, row) in dense.d.iter().enumerate() {
+            check_len(&format!("dense_output.d[{q}]"), row.len(), s + 1 + extra)?;
+            check_finite("dense_output.d", row)?;
+        }
+        self.dense = Some(dense);
+        Ok(self)
     }
 
     /// Use DOP853's combined estimate with a second embedded solution `bhat2`
@@ -318,15 +376,34 @@ impl Tableau {
             f.order_embedded_bhat,
             f.fsal,
         )?;
-        match (f.error_rule.as_deref(), f.bhat2, f.order_embedded_bhat2) {
-            (None | Some("difference"), None, None) => Ok(tableau),
+        let tableau = match (f.error_rule.as_deref(), f.bhat2, f.order_embedded_bhat2) {
+            (None | Some("difference"), None, None) => tableau,
             (Some("combined_853"), Some(bhat2), Some(order)) => {
-                tableau.with_combined_estimate(values("bhat2", &bhat2)?, order)
+                tableau.with_combined_estimate(values("bhat2", &bhat2)?, order)?
             }
-            (rule, _, _) => Err(TableauError::ErrorRule {
-                rule: rule.unwrap_or("difference").to_string(),
-            }),
+            (rule, _, _) => {
+                return Err(TableauError::ErrorRule {
+                    rule: rule.unwrap_or("difference").to_string(),
+                })
+            }
+        };
+        let Some(dense) = f.dense_output else {
+            return Ok(tableau);
+        };
+        if dense.rule != "dop853" {
+            return Err(TableauError::DenseRule { rule: dense.rule });
         }
+        let rows = |name: &str, list: &[Vec<Coefficient>]| -> Result<Vec<Vec<f64>>, TableauError> {
+            list.iter()
+                .enumerate()
+                .map(|(i, row)| values(&format!("dense_output.{name}[{i}]"), row))
+                .collect()
+        };
+        tableau.with_extended_dense(ExtendedDense {
+            c: values("dense_output.c", &dense.c)?,
+            a: rows("A", &dense.a)?,
+            d: rows("d", &dense.d)?,
+        })
     }
 
     pub fn name(&self) -> &str {
@@ -382,6 +459,10 @@ impl Tableau {
         } else {
             &self.b
         }
+    }
+    /// The continuous extension, if the table has one beyond the cubic.
+    pub fn extended_dense(&self) -> Option<&ExtendedDense> {
+        self.dense.as_ref()
     }
     pub fn estimate(&self) -> &ErrorEstimate {
         &self.estimate
