@@ -32,8 +32,8 @@ fn kepler_global_error_follows_the_tolerance() {
 
 fn problem(rtol: f64, max_step: Option<f64>) -> Problem {
     let mut spec: ProblemSpec = serde_json::from_str(HVP_009).unwrap();
-    spec.solver.method = "dop853".into();
-    spec.solver.propagate = "higher".into();
+    spec.solver.method = Some("dop853".into());
+    spec.solver.propagate = Some(sabotsep_core::models::Propagate::Higher);
     spec.solver.rtol = rtol;
     spec.solver.atol = rtol; // per unit of each state's scale (model.md §7.3.3)
     spec.solver.max_step = max_step;
