@@ -63,6 +63,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     report = commands.add_parser("report", help="rerun a study and write it as an HTML report")
     report_arguments(report)
+    readings = commands.add_parser(
+        "readings",
+        help="run every open reading of the paper on a case (docs/model.md §14)",
+        description="Run the default reading, each alternative one at a time and the cross "
+        "product of scoop loading × contact × reference pressure; write readings.csv, "
+        "trends.csv and readings.png. Example: sabotsep readings hvp_009 --out runs/readings",
+    )
+    readings.add_argument("case", help="a built-in case name (see 'sabotsep cases') or a .toml")
+    readings.add_argument(
+        "--out", type=Path, help="output directory (default runs/<case>_readings)"
+    )
     return parser
 
 
@@ -374,6 +385,26 @@ def command_report(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def command_readings(args: argparse.Namespace) -> int:
+    """The readings study of one case (report/readings.py)."""
+    from sabotsep.report.readings import readings
+
+    study = readings(args.case)
+    out = args.out or Path("runs") / f"{Path(args.case).stem}_readings"
+    try:
+        paths = study.save(out)
+    except OSError as err:
+        print(f"sabotsep: error: cannot write the readings to {out}: {err}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    trends = study.trends()
+    default = trends[trends["reading"] == "default"]
+    print(f"{len(study.runs)} readings of {args.case} in {study.seconds:.1f} s")
+    for _, row in default.iterrows():
+        print(f"  default reading, trend {row['trend']}: {row['verdict']}")
+    print("written: " + ", ".join(str(p) for p in paths))
+    return EXIT_OK
+
+
 def run_summary(result: SimulationResult, case: Case) -> str:
     """Steps taken, where free flight began, final r and α per body."""
     lines = [f"case {case.meta.name} (preset {case.models.preset}, {case.solver.method})"]
@@ -573,6 +604,8 @@ def main(argv: list[str] | None = None) -> int:
                 return STUDY_COMMANDS[args.command](args)
             if args.command == "report":
                 return command_report(args)
+            if args.command == "readings":
+                return command_readings(args)
             if args.command == "view":
                 return command_view(args)
             analysis = {"analytic": command_analytic, "compare": command_compare}

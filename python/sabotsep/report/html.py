@@ -16,6 +16,7 @@ from sabotsep.report.paper import (
     Run,
     Study,
 )
+from sabotsep.report.readings import TRENDS
 
 INDEX = "index.html"
 CASES_DIR = "cases"
@@ -64,6 +65,7 @@ $figure9
 <p>Radial and angular displacement of one petal (all petals of a symmetric discard move
 alike). $data_note</p>
 $comparisons
+$readings
 <h2 id="provenance">Provenance</h2>
 $provenance
 </body>
@@ -233,6 +235,54 @@ def comparisons_html(study: Study, figures: dict[str, Path]) -> str:
     return "".join(parts)
 
 
+def readings_html(study: Study, out_dir: Path) -> str:
+    """The open readings of the paper (docs/model.md §14): their spread and the
+    trends' verdicts under each."""
+    found = study.readings
+    if found is None:
+        return ""
+    figure = out_dir / "readings.png"
+    found.figure().savefig(figure, dpi=110)
+    labels = [label for label, _ in TRENDS]
+    rows, classes = [], []
+    for r in found.runs:
+        row = r.row()
+        verdicts = [r.claims[index].verdict for _, index in TRENDS]
+        rows.append(
+            [escape(r.reading.name)]
+            + [_num(row[key], ".2f") for key in ("dr_mm@end", "alpha_deg@end")]
+            + [
+                _num(row["free_flight_x_m"], ".3f") if row["free_flight_x_m"] else "never",
+                _num(row["n_steps"]),
+            ]
+            + [f"<span class='{_verdict_class(v)}'>{escape(v)}</span>" for v in verdicts]
+        )
+        classes.append("" if all(v == REPRODUCED for v in verdicts) else "not-evaluated")
+    table = _table(
+        [
+            "reading (what differs from the default)",
+            "Δr at end (mm)",
+            "α at end (deg)",
+            "free flight from x (m)",
+            "steps",
+        ]
+        + [escape(x) for x in labels],
+        rows,
+        classes,
+        "readings-table",
+    )
+    return (
+        f"<h2 id='readings'>The paper's open readings, {escape(found.case)}</h2>"
+        "<p>Each reading the paper leaves open is a named model choice (docs/model.md §14). "
+        "The default reading, every alternative one at a time, and the cross product of "
+        "scoop loading × contact × reference pressure; each with the trends measured by "
+        "the criteria of the claims above. Regenerate alone with "
+        f"<code>sabotsep readings {escape(found.case)} --out DIR</code>.</p>"
+        + _figure(figure, "The spread of every reading around the default")
+        + table
+    )
+
+
 def _case_file(run: Run) -> str:
     return f"{CASES_DIR}/{run.key}.toml"
 
@@ -358,6 +408,7 @@ def write_report(study: Study, out_dir: str | Path) -> Path:
             else "No measurement file was given (<code>--data</code>): no measured points."
         ),
         comparisons=comparisons_html(study, figures),
+        readings=readings_html(study, out),
         provenance=provenance_html(study, command),
     )
     index = out / INDEX

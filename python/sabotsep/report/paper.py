@@ -189,14 +189,14 @@ def largest_spread(curves: list[Curve]) -> tuple[float, float]:
     return float(np.ptp(dr, axis=0).max()), float(np.ptp(alpha, axis=0).max())
 
 
-def _schemes(tag: str, overrides: Mapping[str, Any]) -> list[tuple[Scheme, Run]]:
+def _schemes(case_name: str, tag: str, overrides: Mapping[str, Any]) -> list[tuple[Scheme, Run]]:
     return [
         (
             s,
             run_case(
                 f"figure9_{tag}_{s.key}",
                 s.label,
-                FIGURE9_CASE,
+                case_name,
                 {"solver.method": s.method, "solver.controller": s.controller, **overrides},
             ),
         )
@@ -204,22 +204,33 @@ def _schemes(tag: str, overrides: Mapping[str, Any]) -> list[tuple[Scheme, Run]]
     ]
 
 
-def figure9() -> Figure9:
-    case = load_case(FIGURE9_CASE).resolved()
-    solver = case.to_dict()["solver"]
-    core_solver = case.core_dict()["solver"]
-    lifted = {"solver.max_step": f"{core_solver['end_time']!r} s"}
-    runs = _schemes("free", lifted)
-    capped = _schemes("capped", {})
+def figure9(
+    case_name: str = FIGURE9_CASE,
+    overrides: Mapping[str, Any] | None = None,
+    sweep: bool = True,
+) -> Figure9:
+    """Figure 9's schemes on a case; `overrides` (model choices) apply to every run;
+    without `sweep` only the comparison runs (no capped runs, no tolerance sweep)."""
+    extra = dict(overrides or {})
+    case = load_case(case_name)
+    resolved = (case.with_overrides(extra) if extra else case).resolved()
+    solver = resolved.to_dict()["solver"]
+    core_solver = resolved.core_dict()["solver"]
+    lifted = {**extra, "solver.max_step": f"{core_solver['end_time']!r} s"}
+    runs = _schemes(case_name, "free", lifted)
+    capped = _schemes(case_name, "capped", extra) if sweep else []
     ratio = solver["atol"] / solver["rtol"]
-    sweep = [(solver["rtol"], runs)] + [
+    rtols = SWEEP_RTOLS if sweep else ()
+    sweeps = [(solver["rtol"], runs)] + [
         (
             rtol,
             _schemes(
-                f"rtol{rtol:.0e}", {**lifted, "solver.rtol": rtol, "solver.atol": rtol * ratio}
+                case_name,
+                f"rtol{rtol:.0e}",
+                {**lifted, "solver.rtol": rtol, "solver.atol": rtol * ratio},
             ),
         )
-        for rtol in SWEEP_RTOLS
+        for rtol in rtols
         if rtol != solver["rtol"]
     ]
     curves = [r.curve for _, r in runs]
@@ -227,7 +238,7 @@ def figure9() -> Figure9:
     return Figure9(
         runs,
         capped,
-        sweep,
+        sweeps,
         f"{core_solver['max_step']:g} s",
         spread_dr,
         spread_alpha,
@@ -261,16 +272,23 @@ class Comparison:
         return max(inside) if inside else end
 
 
-def comparison(shot: Shot, measured: list[MeasuredPoint]) -> Comparison:
+def comparison(
+    shot: Shot, measured: list[MeasuredPoint], overrides: Mapping[str, Any] | None = None
+) -> Comparison:
+    """One shot's runs; `overrides` (model choices) apply to both codes' runs."""
+    extra = dict(overrides or {})
     modified = run_case(
-        f"figure{shot.figure}_modified", "modified code", shot.case, {"models.preset": "modified"}
+        f"figure{shot.figure}_modified",
+        "modified code",
+        shot.case,
+        {"models.preset": "modified", **extra},
     )
     original = (
         run_case(
             f"figure{shot.figure}_original",
             "original code",
             shot.case,
-            {"models.preset": "original"},
+            {"models.preset": "original", **extra},
         )
         if shot.with_original
         else None
@@ -452,6 +470,8 @@ class Study:
     started: str = ""
     seconds: float = 0.0
     runs: list[Run] = field(default_factory=list)
+    # The open readings' spread on Figure 9's case (report/readings.py); None if not run.
+    readings: Any = None
 
     def command(self, out_dir: str | Path = "DIR") -> str:
         """The command line that regenerates this report into out_dir."""
@@ -476,9 +496,13 @@ def data_files(
 
 def paper_study(
     data: str | Path | DataFile | Sequence[str | Path | DataFile] | None = None,
+    with_readings: bool = True,
 ) -> Study:
-    """Rerun the paper's study: Figure 9, Figures 10–13, the claims. `data`: the
-    measurement files (`FILE` or `CASE=FILE`, see DataFile)."""
+    """Rerun the paper's study: Figure 9, Figures 10–13, the claims, and the open
+    readings' spread on Figure 9's case. `data`: the measurement files (`FILE` or
+    `CASE=FILE`, see DataFile)."""
+    from sabotsep.report.readings import readings
+
     started = datetime.now(UTC).isoformat(timespec="seconds")
     start = time.perf_counter()
     files = data_files(data)
@@ -498,4 +522,5 @@ def paper_study(
         started=started,
         seconds=time.perf_counter() - start,
         runs=runs,
+        readings=readings(FIGURE9_CASE) if with_readings else None,
     )
