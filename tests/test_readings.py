@@ -28,7 +28,9 @@ def test_the_readings_are_the_default_each_alternative_and_the_cross_product():
             if value != default[key]:
                 assert ((key, value),) in keys, f"{key}={value} alone is missing"
     for values in itertools.product(*(names[k] for k in rd.CROSSED)):
-        want = tuple(sorted((k, v) for k, v in zip(rd.CROSSED, values) if v != default[k]))
+        want = tuple(
+            sorted((k, v) for k, v in zip(rd.CROSSED, values, strict=True) if v != default[k])
+        )
         assert want in keys, f"cross product {values} is missing"
 
 
