@@ -18,6 +18,7 @@ from sabotsep._core import __version__
 if TYPE_CHECKING:
     from sabotsep.analytic import analytic
     from sabotsep.case import Case, CaseError, list_cases, load_case
+    from sabotsep.report.readings import readings
     from sabotsep.simulation import ProblemError, simulate
 
 # public name -> the module that defines it
@@ -29,6 +30,7 @@ _LAZY = {
     "load_case": "sabotsep.case",
     "ProblemError": "sabotsep.simulation",
     "simulate": "sabotsep.simulation",
+    "readings": "sabotsep.report.readings",
 }
 
 
@@ -76,5 +78,6 @@ __all__ = [
     "analytic",
     "list_cases",
     "load_case",
+    "readings",
     "simulate",
 ]

@@ -635,7 +635,6 @@ class Case(_Section):
     def to_core_json(self) -> str:
         return self.core_problem.problem_json()
 
-
     # ---- notebook display (sabotsep.display)
 
     def __repr__(self) -> str:
