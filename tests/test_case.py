@@ -276,32 +276,41 @@ def test_attitude_follows_the_discard_and_planar_needs_symmetric():
 
 
 def test_a_spinning_case_defaults_to_the_quaternion_form():
-    # The planar form cannot carry a spin (model.md §7.3.1).
+    # The planar form cannot carry a spin (model.md §7.3.1); the rule's home is the core.
+    from sabotsep._core import InvalidFieldError
+    from sabotsep.simulation import simulate
+
     spinning = quiet_load("hvp_009").with_overrides({"petal.spin": "300 rad/s"})
-    core = spinning.resolved().core_dict()
-    assert core["models"]["attitude"] == "quaternion"
-    assert core["initial"]["spin"] == pytest.approx(300.0)
-
-    def planar_spinning(d):
-        d["petal"]["spin"] = "300 rad/s"
-        d["models"]["attitude"] = "planar"
-
-    assert "spinning" in rejected(planar_spinning)["models.attitude"]
+    assert spinning.run_choices()["attitude"] == "quaternion"
+    assert spinning.resolved().core_dict()["initial"]["spin"] == pytest.approx(300.0)
+    planar = spinning.with_overrides({"models.attitude": "planar"})
+    with pytest.raises(InvalidFieldError) as err:
+        simulate(planar)
+    assert err.value.field == "models.attitude" and "initial.spin" in err.value.expected
 
 
 def test_the_contact_model_reaches_the_core():
+    from sabotsep._core import InvalidFieldError
+    from sabotsep.simulation import simulate
+
     case = quiet_load("hvp_009")
-    assert case.resolved().core_dict()["models"]["contact"] == "frictionless"
-    hinged = case.with_overrides({"models.contact": "hinge"}).resolved()
-    assert hinged.core_dict()["models"]["contact"] == "hinge"
+    assert case.run_choices()["models"]["contact"] == "frictionless"
+    hinged = case.with_overrides({"models.contact": "hinge"})
+    assert hinged.resolved().core_dict()["models"]["contact"] == "hinge"
+    assert hinged.run_choices()["models"]["contact"] == "hinge"
     errors = rejected(lambda d: d["models"].update(contact="glue"))
     assert "frictionless" in errors["models.contact"] and "glue" in errors["models.contact"]
-
-    def hinged_asymmetric(d):
-        d["simulation"]["discard"] = "asymmetric"
-        d["models"]["contact"] = "hinge"
-
-    assert "symmetric discard only" in rejected(hinged_asymmetric)["models.contact"]
+    asymmetric = hinged.with_overrides(
+        {
+            "simulation.discard": "asymmetric",
+            "projectile.rod_mass": "0.05 kg",
+            "projectile.rod_inertia": "4.2e-5 kg*m^2",
+            "projectile.rod_axial_inertia": "2.3e-7 kg*m^2",
+        }
+    )
+    with pytest.raises(InvalidFieldError) as err:
+        simulate(asymmetric)
+    assert err.value.field == "models.contact" and "asymmetric" in err.value.expected
 
 
 def test_unknown_model_choice():

@@ -227,7 +227,7 @@ def test_a_shown_case_runs_under_the_preset_it_is_given(
     assert from_file["models"] == built_in["models"]
     assert from_file["models"]["preset"] == preset
     petal = built_in["final"]["petal1"]
-    assert built_in["free_flight_x_m"] == pytest.approx(free_flight_x_m, abs=5e-4)
+    assert built_in["free_flight_first_x_m"] == pytest.approx(free_flight_x_m, abs=5e-4)
     assert 1e3 * petal["r_m"] == pytest.approx(r_mm, abs=0.05)
     assert petal["alpha_deg"] == pytest.approx(alpha_deg, abs=0.005)
 

@@ -133,7 +133,7 @@ def test_every_figure_is_a_figure_and_draws_into_given_axes(full_run):
 
 
 def test_a_dotted_line_marks_the_free_flight_switch(full_run):
-    x = full_run.summary["free_flight_x_m"]
+    x = full_run.summary["free_flight_first_x_m"]
     assert 4.0 < x < 4.6  # hvp_009: free flight at 4.32 m
     assert free_flight_marks(full_run) == {"all": pytest.approx(x)}
     radial, angular = full_run.plot().axes[:2]
@@ -271,12 +271,12 @@ def test_convergence_panels_are_labelled_in_words_and_fitted_units():
     frame = pd.DataFrame(
         {
             "rod_jump_angle_rad": 3e-5 + 1e-6 * rng.standard_normal(50),
-            "free_flight_x_m": 4.3 + 0.01 * rng.standard_normal(50),
+            "free_flight_last_x_m": 4.3 + 0.01 * rng.standard_normal(50),
             "error": [None] * 50,
         }
     )
     figure = StudyPlots(frame).convergence()
     labels = [a.get_ylabel() for a in figure.axes]
-    assert labels == ["rod jump angle (µrad)", "downrange distance of free flight (m)"]
+    assert labels == ["rod jump angle (µrad)", "downrange distance of the last petal's free flight (m)"]
     mean = figure.axes[0].get_lines()[0].get_ydata()[-1]
     assert mean == pytest.approx(1e6 * frame["rod_jump_angle_rad"].mean())

@@ -103,8 +103,9 @@ def built(tmp_path_factory):
 
 def test_every_figure_the_page_shows_is_a_png_beside_it(built):
     out, page = built
-    # Figure 9 (a, b, steps) and Figures 10-13 (a, b each).
-    assert len(page.images) == 3 + 2 * len(paper.SHOTS)
+    # Figure 9 (a, b, steps), Figures 10-13 (a, b each) and the readings' spread.
+    assert len(page.images) == 3 + 2 * len(paper.SHOTS) + 1
+    assert "readings.png" in page.images
     for src in page.images:
         assert not src.startswith(("/", "http:", "https:", "data:")), src
         width, height = png_size(out / src)

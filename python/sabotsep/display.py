@@ -95,8 +95,8 @@ def result_rows(result: SimulationResult) -> Rows:
     ]
     if s.get("n_steps") is not None:
         rows.append(("steps", f"{s['n_steps']} accepted, {s.get('n_rejected', '?')} rejected"))
-    rows.append(("lift-off", _scaled(s.get("lift_off_t_s"), "s")))
-    free = s.get("free_flight_x_m")
+    rows.append(("lift-off", _scaled(s.get("lift_off_first_t_s"), "s")))
+    free = s.get("free_flight_first_x_m")
     rows.append(("free flight", "not reached" if free is None else f"from x = {free:.4g} m"))
     for name in petals:
         last = result.body(name).iloc[-1]
@@ -126,7 +126,7 @@ def result_rows(result: SimulationResult) -> Rows:
 def result_repr(result: SimulationResult) -> str:
     petals = sum(b != "rod" for b in result.bodies)
     rod = " + rod" if "rod" in result.bodies else ""
-    free = result.summary.get("free_flight_x_m")
+    free = result.summary.get("free_flight_first_x_m")
     where = f", free flight from x = {free:.3g} m" if free is not None else ""
     status = "finished" if result.ok else "failed"
     return (

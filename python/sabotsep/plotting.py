@@ -36,9 +36,12 @@ QUANTITIES: dict[str, tuple[str, str]] = {
     "r_m": ("radial position of the cg", "m"),
     "dr_m": ("radial displacement", "m"),
     "alpha_deg": ("angular displacement", "deg"),
-    "lift_off_t_s": ("time of lift-off", "s"),
-    "free_flight_t_s": ("time of free flight", "s"),
-    "free_flight_x_m": ("downrange distance of free flight", "m"),
+    "lift_off_first_t_s": ("time of the first petal's lift-off", "s"),
+    "lift_off_last_t_s": ("time of the last petal's lift-off", "s"),
+    "free_flight_first_t_s": ("time of the first petal's free flight", "s"),
+    "free_flight_last_t_s": ("time of the last petal's free flight", "s"),
+    "free_flight_first_x_m": ("downrange distance of the first petal's free flight", "m"),
+    "free_flight_last_x_m": ("downrange distance of the last petal's free flight", "m"),
     "end_t_s": ("time at the end of the run", "s"),
     "rod_transverse_velocity_m_s": ("rod transverse velocity", "m/s"),
     "rod_angular_rate_rad_s": ("rod transverse angular rate", "rad/s"),
@@ -207,8 +210,8 @@ def free_flight_marks(result: SimulationResult) -> dict[str, float]:
         kind, _, body = str(event.get("name", "")).partition(":")
         if kind == "free_flight" and event.get("x_m") is not None:
             marks.setdefault(body or "all", float(event["x_m"]))
-    if not marks and result.summary.get("free_flight_x_m") is not None:
-        marks["all"] = float(result.summary["free_flight_x_m"])
+    if not marks and result.summary.get("free_flight_first_x_m") is not None:
+        marks["all"] = float(result.summary["free_flight_first_x_m"])
     return marks
 
 

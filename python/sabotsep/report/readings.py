@@ -127,7 +127,7 @@ class ReadingRun:
         row["end_x_m"] = end
         margin = float(track["switch_margin_N"].iloc[0])
         radial = float(track["Fy_body_N"].iloc[0])
-        row["free_flight_x_m"] = summary.get("free_flight_x_m")
+        row["free_flight_x_m"] = summary.get("free_flight_first_x_m")
         row["switch_margin_t0_N"] = margin
         row["switch_margin_t0_fraction"] = margin / abs(radial) if radial else None
         row["n_steps"] = int(summary["n_steps"])
@@ -204,7 +204,7 @@ class ReadingsStudy:
                 label=f"band of {len(curves)} readings",
             )
             ax.plot(x, values[0], color="black", lw=1.8, label="default reading")
-            switch = self.default.modified.result.summary.get("free_flight_x_m")
+            switch = self.default.modified.result.summary.get("free_flight_first_x_m")
             if switch is not None:
                 ax.axvline(switch, color="tab:orange", ls="--", lw=1, label="free flight (default)")
             ax.set_xlabel("downrange distance x (m)")
