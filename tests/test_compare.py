@@ -1,6 +1,7 @@
-"""Measurements, compare and calibrate. The synthetic data of tests/data
-are a known model run plus seeded noise (generated here; run this file as a
-script to rewrite tests/data/hvp_009_synthetic.csv)."""
+"""Measurements, compare and calibrate. The synthetic data shipped as the
+example `hvp_009_synthetic` are a known model run plus seeded noise
+(generated here; run this file as a script to rewrite
+python/sabotsep/examples/hvp_009_synthetic.csv)."""
 
 from __future__ import annotations
 
@@ -14,9 +15,10 @@ import pytest
 from sabotsep.calibrate import CalibrationError, calibrate
 from sabotsep.cli import main
 from sabotsep.compare import Comparison, errors
+from sabotsep.examples import EXAMPLES
 from sabotsep.measurements import MeasurementError, Measurements, load_measurements
 
-DATA = Path(__file__).parent / "data" / "hvp_009_synthetic.csv"
+DATA = EXAMPLES / "hvp_009_synthetic.csv"
 
 TRUTH = {"models.underside_factor": 0.8, "models.pulse_factor": 1.5}
 XRAY_STATIONS_M = (1.0, 2.0, 3.0, 4.0, 5.0)

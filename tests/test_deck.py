@@ -5,7 +5,6 @@ decks fail cleanly and leave nothing behind."""
 from __future__ import annotations
 
 import random
-from pathlib import Path
 
 import pytest
 
@@ -13,10 +12,11 @@ from sabotsep import _core, load_case, simulate
 from sabotsep.case import CaseError
 from sabotsep.cli import EXIT_BAD_INPUT, EXIT_OK, main
 from sabotsep.deck import DeckError, case_to_deck_text, deck_to_case, parse_deck, read_deck
+from sabotsep.examples import EXAMPLES
 
 pytestmark = pytest.mark.filterwarnings("ignore::sabotsep.case.CaseWarning")
 
-DECKS = Path(__file__).parent / "data" / "decks"
+DECKS = EXAMPLES
 # Exact definitions (NIST SP 811), independent of pint: ft, slug, lbf/ft².
 FT = 0.3048
 SLUG = 4.4482216152605 / FT  # lbf s²/ft in kg

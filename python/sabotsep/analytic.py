@@ -17,6 +17,7 @@ import pandas as pd
 
 from sabotsep import _core
 from sabotsep.case import Case, load_case
+from sabotsep.files import replacing, save_figure
 
 M_PER_FOOT = 0.3048  # exact
 M_PER_INCH = 0.0254  # exact
@@ -101,9 +102,10 @@ def write_analytic(result: AnalyticResult, out_dir: Path) -> list[Path]:
 
     out_dir.mkdir(parents=True, exist_ok=True)
     csv = out_dir / "analytic.csv"
-    result.to_pandas().to_csv(csv, index=False)
+    with replacing(csv) as tmp:
+        result.to_pandas().to_csv(tmp, index=False)
     png = out_dir / "analytic.png"
     figure = analytic_figure(result)
-    figure.savefig(png, dpi=120)
+    save_figure(figure, png, dpi=120)
     plt.close(figure)
     return [csv, png]

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from sabotsep.case import MAX_SCOOP_SEGMENTS, Case, CaseError, CaseWarning, load_case
-from sabotsep.deck import write_atomic
+from sabotsep.files import check_target, write_text
 from sabotsep.units import KINDS, UnitError, parse_quantity
 
 EXIT_OK, EXIT_CANCELLED = 0, 2
@@ -270,8 +270,13 @@ class Builder:
                 self.question(Question(("petal", "side_faces", i, name), text, kind))
 
 
-def run_builder(output: Path, start: str = "hvp_009") -> int:
-    """The `sabotsep new` command: ask, validate, write the case file."""
+def run_builder(output: Path, start: str = "hvp_009", force: bool = False) -> int:
+    """The `sabotsep new` command: ask, validate, write the case file. An
+    existing output file is replaced only when forced or confirmed."""
+    check_target(output)  # refuses a folder, a device, a fifo
+    if output.exists() and not force and not _confirm_overwrite(output):
+        print(f"sabotsep: {output} exists; nothing written (--force replaces it)", file=sys.stderr)
+        return EXIT_CANCELLED
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", CaseWarning)
@@ -290,6 +295,17 @@ def run_builder(output: Path, start: str = "hvp_009") -> int:
     except CaseError as err:  # answers that only fail together
         print(f"sabotsep: error: {err}; nothing written", file=sys.stderr)
         return EXIT_CANCELLED
-    write_atomic(output, case.to_toml())
+    write_text(output, case.to_toml())
     print(f"case {case.meta.name} written to {output}")
     return EXIT_OK
+
+
+def _confirm_overwrite(output: Path) -> bool:
+    """Ask on a terminal; elsewhere (a pipe, a script) the answer is no."""
+    if not sys.stdin.isatty():
+        return False
+    try:
+        answer = input(f"{output} exists: replace it? [y/N] ")
+    except (EOFError, KeyboardInterrupt):
+        return False
+    return answer.strip().lower() in ("y", "yes")

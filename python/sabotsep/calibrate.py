@@ -19,6 +19,7 @@ import numpy as np
 
 from sabotsep.case import Case, load_case
 from sabotsep.compare import errors, interpolate, model_curve
+from sabotsep.files import write_text
 from sabotsep.measurements import Measurements
 from sabotsep.units import ureg
 
@@ -211,12 +212,12 @@ def write_calibration(cal: Calibration, out_dir: Path) -> list[Path]:
     """calibration.json and <case>_calibrated.toml in ``out_dir``."""
     out_dir.mkdir(parents=True, exist_ok=True)
     js = out_dir / "calibration.json"
-    js.write_text(json.dumps(_finite(cal.to_dict()), indent=2) + "\n", encoding="utf-8")
+    write_text(js, json.dumps(_finite(cal.to_dict()), indent=2) + "\n")
     name = cal.case.meta.name if cal.case.meta else "case"
     toml = out_dir / f"{name}_calibrated.toml"
     header = "".join(
         f"# calibrated {p.path} = {v:.6g} ± {s:.2g}\n"
         for p, v, s in zip(cal.parameters, cal.values, cal.uncertainties, strict=True)
     )
-    toml.write_text(header + cal.calibrated.to_toml(), encoding="utf-8")
+    write_text(toml, header + cal.calibrated.to_toml())
     return [js, toml]

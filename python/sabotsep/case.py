@@ -33,6 +33,7 @@ from pydantic import (
 )
 
 from sabotsep import _core
+from sabotsep.files import InputFileError, read_text
 from sabotsep.units import (
     Quantity,
     UnitError,
@@ -397,6 +398,12 @@ class Solver(_Section):
                 f"expected a tableau name ({', '.join(TABLEAU_NAMES)}) or a .json/.toml tableau "
                 f"file, got {method!r}"
             )
+        if user_file:  # refused here, as bad input, rather than when the run starts
+            try:
+                read_text(method)
+                _core.Tableau.from_file(method)
+            except (InputFileError, ValueError, OSError) as err:
+                raise ValueError(f"tableau file: {err}") from None
         return method
 
     @model_validator(mode="after")
@@ -545,6 +552,9 @@ class Case(_Section):
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], origin: str = "") -> Case:
         """Validate a parsed TOML document; errors become one CaseError."""
+        bad = _non_finite(data)
+        if bad:
+            raise CaseError([(p, f"expected a finite number, got {v!r}") for p, v in bad], origin)
         try:
             return cls.model_validate(data)
         except ValidationError as err:
@@ -703,7 +713,25 @@ class Case(_Section):
         }
 
     def to_core_json(self) -> str:
-        return json.dumps(self.core_dict())
+        problem = self.core_dict()
+        bad = _non_finite(problem)  # e.g. a huge value that overflows in SI units
+        if bad:
+            raise CaseError(
+                [(p, f"is {v!r} in SI units: expected a finite number") for p, v in bad],
+                self.meta.name,
+            )
+        return json.dumps(problem, allow_nan=False)
+
+
+def _non_finite(data: Any, path: str = "") -> list[tuple[str, float]]:
+    """(path, value) of every inf or nan number in nested dicts and lists."""
+    if isinstance(data, float):
+        return [] if math.isfinite(data) else [(path, data)]
+    if isinstance(data, Mapping):
+        return [bad for k, v in data.items() for bad in _non_finite(v, f"{path}.{k}".lstrip("."))]
+    if isinstance(data, list | tuple):
+        return [bad for i, v in enumerate(data) for bad in _non_finite(v, f"{path}[{i}]")]
+    return []
 
 
 # ---------------------------------------------------------------- loading cases
@@ -741,9 +769,9 @@ def load_case(name_or_path: str | Path) -> Case:
     path = Path(text_name)
     if path.suffix == ".toml" or path.exists():
         try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as err:
-            raise CaseError([("", f"cannot read {text_name!r}: {err.strerror}")]) from None
+            text = read_text(path)
+        except InputFileError as err:
+            raise CaseError([("", str(err))]) from None
         return Case.from_toml(text, path.name)
     entry = _builtin_dir() / f"{text_name}.toml"
     if not entry.is_file():

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import math
+import logging
 import sys
 import warnings
 from collections.abc import Callable
@@ -13,11 +13,15 @@ from typing import Any
 
 from sabotsep import __version__
 from sabotsep.case import Case, CaseError, CaseWarning, list_cases, load_case
+from sabotsep.files import OutputError, OutputFolder, OutputRefused
 from sabotsep.results import SimulationResult
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1  # the integration stopped with an error
 EXIT_BAD_INPUT = 2  # bad case, bad --set, bad arguments (argparse also uses 2)
+EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT)
+
+log = logging.getLogger("sabotsep")
 
 # A body is in free flight when its regime name contains one of these.
 FREE_FLIGHT_REGIMES = ("free", "newtonian")
@@ -32,7 +36,16 @@ def build_parser() -> argparse.ArgumentParser:
         prog="sabotsep", description="Sabot separation: petal trajectories after muzzle exit."
     )
     parser.add_argument("--version", action="version", version=f"sabotsep {__version__}")
+    verbosity_arguments(parser)
     commands = parser.add_subparsers(dest="command")
+    add_parser = commands.add_parser
+
+    def add_command(name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        sub = add_parser(name, **kwargs)
+        verbosity_arguments(sub)
+        return sub
+
+    commands.add_parser = add_command  # every subcommand takes -q / -v
 
     commands.add_parser("cases", help="list the built-in cases")
 
@@ -54,6 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
     run = commands.add_parser("run", help="simulate a case and write its outputs")
     case_arguments(run)
     run.add_argument("--out", type=Path, help="output directory (default runs/<case>)")
+    force_argument(run)
     run.add_argument("--plot", action="store_true", help="also write trajectory.png")
     run.add_argument("--view", action="store_true", help="also write view.html")
     add_view_parser(commands)
@@ -63,7 +77,76 @@ def build_parser() -> argparse.ArgumentParser:
 
     report = commands.add_parser("report", help="rerun a study and write it as an HTML report")
     report_arguments(report)
+    examples = commands.add_parser(
+        "examples", help="copy the example input files (decks, a synthetic measurement file)"
+    )
+    examples.add_argument("--out", type=Path, default=Path("examples"), help="default examples")
+    force_argument(examples)
     return parser
+
+
+def verbosity_arguments(sub: argparse.ArgumentParser) -> None:
+    """-q / -v, accepted before or after the subcommand (logging levels)."""
+    sub.add_argument("-q", "--quiet", action="count", default=argparse.SUPPRESS, help="errors only")
+    sub.add_argument(
+        "-v", "--verbose", action="count", default=argparse.SUPPRESS, help="more detail"
+    )
+
+
+def force_argument(sub: argparse.ArgumentParser) -> None:
+    sub.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder that holds files: the previous command's outputs there "
+        "(listed in its .sabotsep-outputs.json) are removed first, other files kept",
+    )
+
+
+def positive_int(option: str) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number ≥ 1") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number ≥ 1")
+        return value
+
+    parse.__name__ = option  # argparse names the option in its message
+    return parse
+
+
+def distance(text: str) -> float:
+    """A distance in metres: a length with any unit ('3m', '118 in') or a bare
+    number of metres."""
+    from sabotsep.units import UnitError, parse_quantity, to_si
+
+    try:
+        value = float(text)
+    except ValueError:
+        try:
+            value = to_si(parse_quantity(text, "length"), "length")
+        except UnitError as err:
+            raise argparse.ArgumentTypeError(f"{text!r}: {err}") from None
+    if not (value >= 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a distance ≥ 0")
+    return value
+
+
+def duration(text: str) -> float:
+    """A time in seconds: a time with any unit ('10 s', '500 ms') or a bare number of seconds."""
+    from sabotsep.units import UnitError, parse_quantity, to_si
+
+    try:
+        value = float(text)
+    except ValueError:
+        try:
+            value = to_si(parse_quantity(text, "time"), "time")
+        except UnitError as err:
+            raise argparse.ArgumentTypeError(f"{text!r}: {err}") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a time > 0")
+    return value
 
 
 def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> None:
@@ -71,18 +154,40 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
 
     def scale_out(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("--out", type=Path, required=True, help="output directory")
-        sub.add_argument("--workers", type=int, help="local processes (default: threads)")
-        sub.add_argument("--threads", type=int, help="core threads (default: all cores)")
-        sub.add_argument("--scheduler", help="Dask scheduler tcp://HOST:PORT")
-        sub.add_argument("--chunk", type=int, default=64, help="runs per chunk")
+        force_argument(sub)
+        sub.add_argument(
+            "--workers", type=positive_int("--workers"), help="local processes (default: threads)"
+        )
+        sub.add_argument(
+            "--threads", type=positive_int("--threads"), help="core threads (default: all cores)"
+        )
+        where = sub.add_mutually_exclusive_group()
+        where.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://HOST:PORT")
+        where.add_argument(
+            "--scheduler-file",
+            type=Path,
+            help="Dask scheduler file (as written by dask-scheduler --scheduler-file, "
+            "dask-jobqueue or dask-mpi)",
+        )
+        sub.add_argument(
+            "--connect-timeout",
+            type=duration,
+            default=10.0,
+            metavar="TIME",
+            help="give up on an unreachable scheduler after this long (default 10 s)",
+        )
+        sub.add_argument(
+            "--chunk", type=positive_int("--chunk"), default=64, help="runs per chunk (default 64)"
+        )
         sub.add_argument("--resume", action="store_true", help="continue a stopped study")
         sub.add_argument(
             "--station",
             dest="stations",
-            type=float,
+            type=distance,
             action="append",
-            metavar="X_M",
-            help="downrange distance (m) for displacement outputs (default 1, 2, 4)",
+            metavar="DISTANCE",
+            help="downrange distance for displacement outputs, e.g. --station 3m "
+            "(a bare number is metres; repeatable; default 1, 2, 4 m)",
         )
 
     sweep = commands.add_parser("sweep", help="run a design over case fields")
@@ -102,6 +207,7 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
     mc.add_argument(
         "--plate",
         dest="plates",
+        type=distance,
         action="append",
         default=[],
         metavar="DISTANCE",
@@ -120,9 +226,11 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
 def add_view_parser(commands: Any) -> None:
     view = commands.add_parser("view", help="write RESULT_DIR/view.html and witness plates")
     view.add_argument("result_dir", type=Path, help="an output directory of 'sabotsep run'")
+    force_argument(view)
     view.add_argument(
         "--plate",
         dest="plates",
+        type=distance,
         action="append",
         default=[],
         metavar="DISTANCE",
@@ -136,7 +244,9 @@ def add_deck_and_new_commands(commands: Any) -> None:
     actions = deck.add_subparsers(dest="deck_action", required=True)
     layout_help = "deck layout (default: detected on import, the case's on export)"
     to_case = actions.add_parser("import", help="read a deck, write a case file")
-    to_case.add_argument("deck", type=Path, help="the deck file")
+    to_case.add_argument(
+        "deck", help="the deck file, or a built-in example (modified.deck, original.deck)"
+    )
     to_case.add_argument("-o", "--output", type=Path, required=True, help="case .toml to write")
     to_case.add_argument("--layout", choices=("original", "modified"), help=layout_help)
     to_case.add_argument("--name", help="case name (default: the deck's file name)")
@@ -151,11 +261,13 @@ def add_deck_and_new_commands(commands: Any) -> None:
     new = commands.add_parser("new", help="build a case interactively")
     new.add_argument("-o", "--output", type=Path, default=Path("case.toml"), help="case file")
     new.add_argument("--from", dest="start", default="hvp_009", help="case giving the defaults")
+    new.add_argument("--force", action="store_true", help="replace an existing output file")
 
 
 def report_arguments(sub: argparse.ArgumentParser) -> None:
     sub.add_argument("study", choices=("paper",), help="paper: Guillot & Reinecke 1995, §5")
     sub.add_argument("--out", type=Path, required=True, help="directory for index.html")
+    force_argument(sub)
     sub.add_argument(
         "--data",
         action="append",
@@ -168,25 +280,50 @@ def report_arguments(sub: argparse.ArgumentParser) -> None:
 
 def add_analysis_commands(commands: Any, case_arguments: Callable[[Any], None]) -> None:
     """The analytic, compare and calibrate subcommands (paper §4, §5)."""
+    data_help = (
+        "measurement CSV file, or the name of a built-in example "
+        "(hvp_009_synthetic; 'sabotsep examples' copies them out)"
+    )
     sub = commands.add_parser("analytic", help="the paper's analytical model (§4) of a case")
     case_arguments(sub)
-    sub.add_argument("--out", type=Path, help="output directory (default runs/<case>)")
+    sub.add_argument("--out", type=Path, help="output directory (default runs/<case>-analytic)")
+    force_argument(sub)
     sub = commands.add_parser("compare", help="overlay models on measurements")
     case_arguments(sub)
-    sub.add_argument("--data", type=Path, required=True, help="measurement CSV file")
-    sub.add_argument("--out", type=Path, help="output directory (default runs/<case>)")
+    sub.add_argument("--data", required=True, help=data_help)
+    sub.add_argument("--out", type=Path, help="output directory (default runs/<case>-compare)")
+    force_argument(sub)
     sub.add_argument(
         "--models", default="modified,original,analytic", help="comma-separated model names"
     )
+    sub.add_argument(
+        "--drop-outside",
+        action="store_true",
+        help="leave out measured points beyond a model's run (otherwise they are an error)",
+    )
     sub = commands.add_parser("calibrate", help="fit model parameters to measurements")
     case_arguments(sub)
-    sub.add_argument("--data", type=Path, required=True, help="measurement CSV file")
+    sub.add_argument("--data", required=True, help=data_help)
     sub.add_argument("--fit", required=True, help="parameters, e.g. pulse_factor,underside_factor")
-    sub.add_argument("--out", type=Path, help="output directory (default runs/<case>)")
+    sub.add_argument("--out", type=Path, help="output directory (default runs/<case>-calibrate)")
+    force_argument(sub)
 
 
-def _out_dir(args: argparse.Namespace) -> Path:
-    return args.out if args.out is not None else Path("runs") / Path(args.case).stem
+def _out_dir(args: argparse.Namespace, suffix: str = "") -> Path:
+    return args.out if args.out is not None else Path("runs") / (Path(args.case).stem + suffix)
+
+
+def output_folder(args: argparse.Namespace, path: Path, command: str, **kw: Any) -> OutputFolder:
+    """The one folder policy (sabotsep.files): locked, refused when it holds
+    files unless --force (or --resume), a forced write replacing only what
+    the previous command wrote."""
+    return OutputFolder(
+        path,
+        command,
+        force=getattr(args, "force", False),
+        resume=getattr(args, "resume", False),
+        **kw,
+    )
 
 
 def command_analytic(args: argparse.Namespace) -> int:
@@ -198,8 +335,9 @@ def command_analytic(args: argparse.Namespace) -> int:
     except AnalyticModelError as err:
         print(f"sabotsep: analytical model failed: {err}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    out_dir = _out_dir(args)
-    write_analytic(result, out_dir)
+    out_dir = _out_dir(args, "-analytic")
+    with output_folder(args, out_dir, "analytic"):
+        write_analytic(result, out_dir)
     c = result.constants
     print(
         f"analytical model of {result.case_name}: P0 = {c['P0_Pa']:.4g} Pa, "
@@ -210,17 +348,24 @@ def command_analytic(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _load_data(path: Path) -> Any:
+def _load_data(path: str) -> Any:
+    from sabotsep.examples import example_path
     from sabotsep.measurements import MeasurementError, load_measurements
 
     try:
-        return load_measurements(path)
+        return load_measurements(example_path(path, "measurements"))
     except MeasurementError as err:
         raise UsageError(str(err)) from None
 
 
 def command_compare(args: argparse.Namespace) -> int:
-    from sabotsep.compare import CompareError, compare, parse_models, write_comparison
+    from sabotsep.compare import (
+        CompareError,
+        PointsOutside,
+        compare,
+        parse_models,
+        write_comparison,
+    )
 
     case = prepare_case(args)
     data = _load_data(args.data)
@@ -229,12 +374,17 @@ def command_compare(args: argparse.Namespace) -> int:
     except CompareError as err:
         raise UsageError(str(err)) from None
     try:
-        result = compare(case, data, models)
+        result = compare(case, data, models, drop_outside=args.drop_outside)
+    except PointsOutside as err:
+        raise UsageError(str(err)) from None
     except CompareError as err:
         print(f"sabotsep: {err}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    out_dir = _out_dir(args)
-    write_comparison(result, out_dir)
+    for note in result.dropped:
+        log.warning(note)
+    out_dir = _out_dir(args, "-compare")
+    with output_folder(args, out_dir, "compare"):
+        write_comparison(result, out_dir)
     print(result.table().to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     print(f"outputs written to {out_dir}")
     return EXIT_OK
@@ -251,8 +401,9 @@ def command_calibrate(args: argparse.Namespace) -> int:
     except CalibrationError as err:
         print(f"sabotsep: calibration failed: {err}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    out_dir = _out_dir(args)
-    write_calibration(result, out_dir)
+    out_dir = _out_dir(args, "-calibrate")
+    with output_folder(args, out_dir, "calibrate"):
+        write_calibration(result, out_dir)
     for p, v, s in zip(result.parameters, result.values, result.uncertainties, strict=True):
         print(f"{p.path} = {v:.6g} ± {s:.2g} {p.unit} (was {p.initial:.6g})")
     for when, m in (("before", result.before), ("after", result.after)):
@@ -303,7 +454,8 @@ def command_show(args: argparse.Namespace) -> int:
 
 def command_run(args: argparse.Namespace) -> int:
     case = prepare_case(args).resolved()
-    out_dir = args.out if args.out is not None else Path("runs") / Path(args.case).stem
+    out_dir = _out_dir(args)
+    output_folder(args, out_dir, "run").check()  # refused before the run, not after
     try:
         result = simulate_function()(case)
     except CaseError:
@@ -313,17 +465,12 @@ def command_run(args: argparse.Namespace) -> int:
         return EXIT_RUN_FAILED
     from sabotsep.outputs import write_run
 
-    try:
+    with output_folder(args, out_dir, "run"):
         write_run(result, case, out_dir, plot=args.plot)
-    except OSError as err:
-        print(f"sabotsep: error: cannot write outputs to {out_dir}: {err}", file=sys.stderr)
-        return EXIT_RUN_FAILED
-    print(run_summary(result, case))
-    print(f"outputs written to {out_dir}")
-    if getattr(args, "view", False):
-        status = write_view_outputs(out_dir, [])
-        if status != EXIT_OK:
-            return status
+        print(run_summary(result, case))
+        print(f"outputs written to {out_dir}")
+        if getattr(args, "view", False):
+            write_view_outputs(args, out_dir, [])
     if result.error is not None:
         print(f"sabotsep: integration failed: {result.error}", file=sys.stderr)
         return EXIT_RUN_FAILED
@@ -332,25 +479,25 @@ def command_run(args: argparse.Namespace) -> int:
 
 def command_deck(args: argparse.Namespace) -> int:
     from sabotsep import deck
+    from sabotsep.examples import example_path
 
     try:
         if args.deck_action == "import":
-            case = deck.import_deck(args.deck, args.output, args.layout, args.side_faces, args.name)
+            source = example_path(str(args.deck), "decks")
+            case = deck.import_deck(source, args.output, args.layout, args.side_faces, args.name)
             print(f"case {case.meta.name} ({case.legacy['layout']} deck) written to {args.output}")
         else:
             deck.export_deck(args.case, args.output, args.layout)
             print(f"deck written to {args.output}")
     except deck.DeckError as err:
         raise UsageError(str(err)) from None
-    except OSError as err:
-        raise UsageError(f"cannot write {err.filename}: {err.strerror}") from None
     return EXIT_OK
 
 
 def command_new(args: argparse.Namespace) -> int:
     from sabotsep.builder import run_builder
 
-    return run_builder(args.output, args.start)
+    return run_builder(args.output, args.start, force=args.force)
 
 
 def command_report(args: argparse.Namespace) -> int:
@@ -364,12 +511,10 @@ def command_report(args: argparse.Namespace) -> int:
         if not item.path.is_file():
             raise UsageError(f"--data {str(item)!r}: no such file {str(item.path)!r}")
     try:
-        index = build_paper_report(args.out, files)
+        with output_folder(args, args.out, "report"):
+            index = build_paper_report(args.out, files)
     except MeasurementError as err:  # names the file, line and column
         raise UsageError(str(err)) from None
-    except OSError as err:
-        print(f"sabotsep: error: cannot write the report to {args.out}: {err}", file=sys.stderr)
-        return EXIT_RUN_FAILED
     print(f"report written to {index}")
     return EXIT_OK
 
@@ -411,26 +556,65 @@ def run_summary(result: SimulationResult, case: Case) -> str:
 def _study_executor(args: argparse.Namespace) -> Any:
     from sabotsep.study.executors import make_executor
 
-    return make_executor(workers=args.workers, scheduler=args.scheduler, threads=args.threads)
+    if args.scheduler_file is not None and not args.scheduler_file.is_file():
+        raise UsageError(f"--scheduler-file {args.scheduler_file}: no such file")
+    return make_executor(
+        workers=args.workers,
+        scheduler=args.scheduler,
+        threads=args.threads,
+        scheduler_file=str(args.scheduler_file) if args.scheduler_file else None,
+        connect_timeout=args.connect_timeout,
+    )
+
+
+class StudyStopped(Exception):
+    """Ctrl-C during a study: its finished chunks are on disk."""
+
+    def __init__(self, out: Path) -> None:
+        super().__init__(
+            f"interrupted; the finished chunks are kept in {out}: rerun the same command "
+            "with --resume to continue"
+        )
 
 
 def _run_and_write(
-    study: Any, args: argparse.Namespace, table: str, extra_stations: list[float] | None = None
+    study: Any,
+    args: argparse.Namespace,
+    table: str,
+    extra_stations: list[float] | None = None,
+    then: Callable[[Any], None] | None = None,
 ) -> Any:
+    """Run the study and write its table (and `then(frame)`'s files) into
+    --out. Everything is checked before the folder is touched: the rows (by
+    the case layer), the folder policy, the scheduler."""
+    from sabotsep.files import replacing
     from sabotsep.study.run import run_study
 
     if args.stations:
         study.stations_m = list(args.stations)
     study.stations_m += [x for x in extra_stations or [] if x not in study.stations_m]
+    study.patcher.validate(study.rows)
+    folder = output_folder(args, args.out, args.command)
+    folder.check()
     executor = _study_executor(args)
     try:
-        frame = run_study(study, args.out, executor, resume=args.resume)
+        with folder:
+            try:
+                frame = run_study(study, args.out, executor, resume=args.resume)
+            except KeyboardInterrupt:
+                raise StudyStopped(args.out) from None
+            with replacing(args.out / f"{table}.parquet") as tmp:
+                frame.to_parquet(tmp, index=False)
+            with replacing(args.out / f"{table}.csv") as tmp:
+                frame.to_csv(tmp, index=False)
+            failed = int(frame["error"].notna().sum())
+            print(
+                f"{len(frame)} runs ({failed} failed) written to {args.out / table}.parquet, .csv"
+            )
+            if then is not None:
+                then(frame)
     finally:
         executor.close()
-    frame.to_parquet(args.out / f"{table}.parquet", index=False)
-    frame.to_csv(args.out / f"{table}.csv", index=False)
-    failed = int(frame["error"].notna().sum())
-    print(f"{len(frame)} runs ({failed} failed) written to {args.out / table}.parquet and .csv")
     return frame
 
 
@@ -446,6 +630,8 @@ def command_sweep(args: argparse.Namespace) -> int:
             raise UsageError("--design lhs needs --samples N")
         rows = lhs_design(axes, args.samples, args.seed)
     else:
+        if args.samples is not None:
+            raise UsageError("--samples is for --design lhs; a grid's size is its --vary counts")
         rows = grid_design(axes)
     extra = {"design": args.design, "seed": args.seed}
     study = Study("sweep", patcher, rows, chunk_size=args.chunk, extra=extra)
@@ -456,6 +642,7 @@ def command_sweep(args: argparse.Namespace) -> int:
 def command_montecarlo(args: argparse.Namespace) -> int:
     import json
 
+    from sabotsep.files import write_text
     from sabotsep.study import montecarlo as mc
     from sabotsep.study.paths import CasePatcher
     from sabotsep.study.plates import write_plates
@@ -463,10 +650,7 @@ def command_montecarlo(args: argparse.Namespace) -> int:
     from sabotsep.study.run import Study
     from sabotsep.study.stats import statistics
 
-    plates = [plate_distance(p) for p in args.plates]
-    bad = [p for p, d in zip(args.plates, plates, strict=True) if not (math.isfinite(d) and d >= 0)]
-    if bad:
-        raise UsageError(f"bad --plate {bad[0]!r}: expected a distance ≥ 0")
+    plates = list(args.plates)
     case = prepare_case(args)
     perturbations = (
         mc.load_perturbations(args.perturb)
@@ -480,15 +664,18 @@ def command_montecarlo(args: argparse.Namespace) -> int:
         "perturbations": [[p.path, p.distribution, p.params] for p in perturbations],
     }
     study = Study("montecarlo", patcher, rows, chunk_size=args.chunk, extra=extra)
-    frame = _run_and_write(study, args, "samples", plates)
-    stats = statistics(frame, study.inputs)
-    if plates:
-        stats["plates"] = write_plates(frame, plates, args.out)
-    (args.out / "statistics.json").write_text(json.dumps(stats, indent=1), encoding="utf-8")
-    plot_convergence(frame, args.out / "convergence.png")
-    print(f"statistics in {args.out / 'statistics.json'}, convergence plot convergence.png")
-    for label, plate in stats.get("plates", {}).items():
-        print(f"plate at {label}: " + (plate.get("png") or "too few crossings for a picture"))
+
+    def write_statistics(frame: Any) -> None:
+        stats = statistics(frame, study.inputs)
+        if plates:
+            stats["plates"] = write_plates(frame, plates, args.out)
+        write_text(args.out / "statistics.json", json.dumps(stats, indent=1))
+        plot_convergence(frame, args.out / "convergence.png")
+        print(f"statistics in {args.out / 'statistics.json'}, convergence plot convergence.png")
+        for label, plate in stats.get("plates", {}).items():
+            print(f"plate at {label}: " + (plate.get("png") or "too few crossings for a picture"))
+
+    _run_and_write(study, args, "samples", plates, then=write_statistics)
     return EXIT_OK
 
 
@@ -521,70 +708,117 @@ STUDY_COMMANDS = {
 }
 
 
-def plate_distance(text: str) -> float:
-    """A --plate value in metres: any length unit, e.g. '3m', '118 in'."""
-    from sabotsep.units import UnitError, parse_quantity, to_si
-
-    try:
-        return to_si(parse_quantity(text, "length"), "length")
-    except UnitError as err:
-        raise UsageError(f"bad --plate {text!r}: {err}") from None
-
-
-def write_view_outputs(result_dir: Path, plates: list[float]) -> int:
+def write_view_outputs(args: argparse.Namespace, result_dir: Path, plates: list[float]) -> None:
     from sabotsep.view import ViewError, write_view
 
     try:
-        paths = write_view(result_dir, plates)
+        with output_folder(args, result_dir, "view", option="view", adds=VIEW_OUTPUTS):
+            paths = write_view(result_dir, plates)
     except ViewError as err:
         raise UsageError(str(err)) from None
-    except OSError as err:
-        print(f"sabotsep: error: cannot write the view to {result_dir}: {err}", file=sys.stderr)
-        return EXIT_RUN_FAILED
     for path in paths.values():
         print(f"wrote {path}")
-    return EXIT_OK
+
+
+# What `view` adds to a run's folder: refused over these, not over the run's files.
+VIEW_OUTPUTS = ("view.html", "plate_*.png")
 
 
 def command_view(args: argparse.Namespace) -> int:
-    plates = [plate_distance(p) for p in args.plates]
-    return write_view_outputs(args.result_dir, plates)
+    if not args.result_dir.is_dir():
+        raise UsageError(f"view {args.result_dir}: no such folder (an output folder of 'run')")
+    write_view_outputs(args, args.result_dir, list(args.plates))
+    return EXIT_OK
 
 
-def _one_line_warning(message: Any, category: Any, *_: Any, **__: Any) -> None:
-    print(f"sabotsep: warning: {message}", file=sys.stderr)
+def command_examples(args: argparse.Namespace) -> int:
+    from sabotsep.examples import copy_examples
+
+    with output_folder(args, args.out, "examples"):
+        for path in copy_examples(args.out):
+            print(f"wrote {path}")
+    return EXIT_OK
+
+
+class _StderrHandler(logging.Handler):
+    """One line per message on the current sys.stderr (tests swap it)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        level = "" if record.levelno == logging.INFO else f"{record.levelname.lower()}: "
+        print(f"sabotsep: {level}{record.getMessage()}", file=sys.stderr)
+
+
+def _configure_logging(args: argparse.Namespace) -> logging.Handler:
+    level = logging.WARNING - 10 * getattr(args, "verbose", 0) + 10 * getattr(args, "quiet", 0)
+    handler = _StderrHandler()
+    log.addHandler(handler)
+    log.setLevel(max(logging.DEBUG, min(level, logging.ERROR)))
+    log.propagate = False
+    return handler
+
+
+def _warn_once(seen: set[str]) -> Callable[..., None]:
+    def show(message: Any, category: Any, *_: Any, **__: Any) -> None:
+        text = str(message)
+        if text not in seen:  # the same case validated again warns again: print it once
+            seen.add(text)
+            log.warning(text)
+
+    return show
+
+
+COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
+    "cases": lambda args: command_cases(),
+    "show": lambda args: command_show(args),
+    "run": lambda args: command_run(args),
+    "sweep": lambda args: command_sweep(args),
+    "montecarlo": lambda args: command_montecarlo(args),
+    "plot": lambda args: command_plot(args),
+    "report": lambda args: command_report(args),
+    "view": lambda args: command_view(args),
+    "analytic": lambda args: command_analytic(args),
+    "compare": lambda args: command_compare(args),
+    "calibrate": lambda args: command_calibrate(args),
+    "deck": lambda args: command_deck(args),
+    "new": lambda args: command_new(args),
+    "examples": lambda args: command_examples(args),
+}
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command's exit code: 0 done, 1 a run or a write failed, 2 bad input,
+    130 interrupted."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help()
         return EXIT_OK
+    handler = _configure_logging(args)
     with warnings.catch_warnings():  # restores showwarning afterwards
-        warnings.simplefilter("default", CaseWarning)  # each message once
-        warnings.showwarning = _one_line_warning
+        warnings.simplefilter("always", CaseWarning)
+        warnings.showwarning = _warn_once(set())
         try:
-            if args.command == "cases":
-                return command_cases()
-            if args.command == "show":
-                return command_show(args)
-            if args.command in STUDY_COMMANDS:
-                return STUDY_COMMANDS[args.command](args)
-            if args.command == "report":
-                return command_report(args)
-            if args.command == "view":
-                return command_view(args)
-            analysis = {"analytic": command_analytic, "compare": command_compare}
-            analysis["calibrate"] = command_calibrate
-            if args.command in analysis:
-                return analysis[args.command](args)
-            if args.command in ("deck", "new"):
-                return command_deck(args) if args.command == "deck" else command_new(args)
-            return command_run(args)
-        except (CaseError, UsageError, ValueError) as err:
-            print(f"sabotsep: error: {err}", file=sys.stderr)
+            return COMMANDS[args.command](args)
+        except (CaseError, UsageError, OutputRefused, ValueError) as err:
+            log.error(str(err))
             return EXIT_BAD_INPUT
+        except OutputError as err:  # a full disk, a read-only folder: one line
+            log.error(str(err))
+            return EXIT_RUN_FAILED
+        except StudyStopped as err:
+            log.error(str(err))
+            return EXIT_INTERRUPTED
+        except KeyboardInterrupt:
+            log.error("interrupted")
+            return EXIT_INTERRUPTED
+        except RuntimeError as err:  # an unreachable scheduler, a failed study setup
+            if getattr(args, "verbose", 0):
+                log.exception(str(err))
+            else:
+                log.error(str(err))
+            return EXIT_RUN_FAILED
+        finally:
+            log.removeHandler(handler)
 
 
 if __name__ == "__main__":

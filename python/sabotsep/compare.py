@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +20,7 @@ import pandas as pd
 
 from sabotsep.analytic import analytic
 from sabotsep.case import Case, load_case
+from sabotsep.files import replacing, save_figure, write_text
 from sabotsep.measurements import Measurements
 
 MODELS = ("modified", "original", "analytic")
@@ -28,6 +29,10 @@ STYLE = {"modified": "tab:blue", "original": "tab:orange", "analytic": "tab:gree
 
 class CompareError(ValueError):
     """A comparison that cannot be made as asked."""
+
+
+class PointsOutside(CompareError):
+    """Measured points beyond a model's run (refused unless dropped)."""
 
 
 def _case(case: Case | str | Path) -> Case:
@@ -106,6 +111,7 @@ class Comparison:
     data: Measurements
     curves: dict[str, pd.DataFrame]
     metrics: dict[str, dict[str, dict[str, Any]]]
+    dropped: list[str] = field(default_factory=list)  # one line per point left out
 
     def table(self) -> pd.DataFrame:
         rows = []
@@ -117,14 +123,50 @@ class Comparison:
         )
 
 
+def outside(curves: dict[str, pd.DataFrame], data: Measurements) -> list[str]:
+    """One line per measured point beyond the x range of some model's run."""
+    lines = []
+    f = data.frame
+    for model, curve in curves.items():
+        low, high = float(curve["x_m"].min()), float(curve["x_m"].max())
+        for i in np.flatnonzero((f["x_m"] < low) | (f["x_m"] > high)):
+            label = "/".join(str(f[k].iloc[i]) for k in ("shot", "station") if f[k].iloc[i])
+            lines.append(
+                f"point {label or i + 1} at x = {f['x_m'].iloc[i]:.4g} m is outside the "
+                f"{model} run (x = {low:.4g} to {high:.4g} m)"
+            )
+    return lines
+
+
 def compare(
-    case: Case | str | Path, data: Measurements, models: Sequence[str] = MODELS
+    case: Case | str | Path,
+    data: Measurements,
+    models: Sequence[str] = MODELS,
+    drop_outside: bool = False,
 ) -> Comparison:
+    """The models at the measured points. A point beyond a model's run is an
+    error (PointsOutside, naming each) unless `drop_outside` leaves it out
+    of every model's statistics (then listed in `dropped`)."""
     base = _case(case)
     curves = {m: model_curve(base, m) for m in parse_models(models)}
+    beyond = outside(curves, data)
+    if beyond and not drop_outside:
+        more = f" (and {len(beyond) - 5} more)" if len(beyond) > 5 else ""
+        raise PointsOutside(
+            f"{data.path or 'the measurements'}: {'; '.join(beyond[:5])}{more}; "
+            "extend the run (solver.end_time or end_distance) or pass --drop-outside"
+        )
+    if beyond:
+        f = data.frame
+        keep = np.ones(len(f), bool)
+        for curve in curves.values():
+            keep &= (f["x_m"] >= curve["x_m"].min()) & (f["x_m"] <= curve["x_m"].max())
+        if not keep.any():
+            raise PointsOutside(f"{data.path}: every measured point is outside the runs")
+        data = Measurements(frame=f[keep].reset_index(drop=True), path=data.path)
     metrics = {m: errors(c, data) for m, c in curves.items()}
     name = base.meta.name if base.meta else "case"
-    return Comparison(case_name=name, data=data, curves=curves, metrics=metrics)
+    return Comparison(case_name=name, data=data, curves=curves, metrics=metrics, dropped=beyond)
 
 
 def comparison_figure(cmp: Comparison) -> Any:
@@ -190,11 +232,12 @@ def write_comparison(cmp: Comparison, out_dir: Path) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     png, js, csv = out_dir / "compare.png", out_dir / "compare.json", out_dir / "compare.csv"
     figure = comparison_figure(cmp)
-    figure.savefig(png, dpi=120)
+    save_figure(figure, png, dpi=120)
     plt.close(figure)
     payload = {"case": cmp.case_name, "data": cmp.data.path, "models": _finite(cmp.metrics)}
-    js.write_text(json.dumps(payload, indent=2) + "\n", encoding="utf-8")
-    cmp.table().to_csv(csv, index=False)
+    write_text(js, json.dumps(payload, indent=2) + "\n")
+    with replacing(csv) as tmp:
+        cmp.table().to_csv(tmp, index=False)
     return [png, js, csv]
 
 

@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +19,7 @@ from typing import Any
 
 from sabotsep import _core
 from sabotsep.case import Case, CaseError, load_case
+from sabotsep.files import InputFileError, read_text, write_text
 from sabotsep.units import to_si
 
 DeckError = _core.DeckError
@@ -65,9 +64,9 @@ def parse_deck(data: bytes | str, layout: str | None = None) -> Deck:
 
 def read_deck(path: str | Path, layout: str | None = None) -> Deck:
     try:
-        data = Path(path).read_bytes()
-    except OSError as err:
-        raise DeckError(f"cannot read deck {str(path)!r}: {err.strerror}") from None
+        data = read_text(path)
+    except InputFileError as err:
+        raise DeckError(f"deck {err}") from None
     try:
         return parse_deck(data, layout)
     except DeckError as err:
@@ -239,20 +238,6 @@ def _text_of(lines: list[list[str]]) -> str:
     return "".join("\t".join(line) + "\n" for line in lines)
 
 
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write through a temporary file in the same directory and rename it, so a
-    failure leaves no half-written file behind."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def import_deck(
     deck_path: str | Path,
     case_path: str | Path,
@@ -264,7 +249,7 @@ def import_deck(
     deck = read_deck(deck_path, layout)
     donor = load_case(side_faces_from) if side_faces_from else None
     case = deck_to_case(deck, name or Path(deck_path).stem, donor)
-    write_atomic(case_path, case.to_toml())
+    write_text(case_path, case.to_toml())
     return case
 
 
@@ -272,7 +257,7 @@ def export_deck(case: Case | str | Path, deck_path: str | Path, layout: str | No
     """`sabotsep deck export`: write a case as a deck; returns the text."""
     loaded = case if isinstance(case, Case) else load_case(case)
     text = case_to_deck_text(loaded, layout)
-    write_atomic(deck_path, text)
+    write_text(deck_path, text)
     return text
 
 

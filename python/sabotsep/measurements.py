@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 import pint
 
+from sabotsep.files import InputFileError, read_text, replacing
 from sabotsep.units import ANGLE_UNIT_WORDS, ureg
 
 # column -> (kind of unit, SI unit it is stored in)
@@ -80,9 +81,9 @@ def load_measurements(path: str | Path) -> Measurements:
     """Read and check a measurement file (see the module docstring)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise MeasurementError(f"{path}: cannot read the file: {e}") from None
+        text = read_text(path)
+    except InputFileError as e:
+        raise MeasurementError(str(e)) from None
     lines = [(i + 1, line) for i, line in enumerate(text.splitlines())]
     lines = [(n, line) for n, line in lines if line.strip() and not line.lstrip().startswith("#")]
     if not lines:
@@ -106,6 +107,12 @@ def load_measurements(path: str | Path) -> Measurements:
             known = ", ".join((*QUANTITIES, *LABELS))
             raise MeasurementError(f"{where}: unknown column {name!r}: expected one of {known}")
     names = [c[0] for c in columns]
+    for k, name in enumerate(names):
+        if name in names[:k]:
+            raise MeasurementError(
+                f"{path}, line {header_no}: column {name!r} appears twice "
+                f"(columns {names.index(name) + 1} and {k + 1})"
+            )
     if "x" not in names:
         raise MeasurementError(f"{path}, line {header_no}: a column 'x [unit]' is required")
     if "dr" not in names and "alpha" not in names:
@@ -196,7 +203,7 @@ def write_measurements(frame: pd.DataFrame, path: Path, comments: list[str] | No
             "source": frame["source"],
         }
     )
-    with open(path, "w", encoding="utf-8", newline="") as f:
+    with replacing(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as f:
         for c in comments or []:
             f.write(f"# {c}\n")
         out.to_csv(f, index=False, float_format="%.6g")

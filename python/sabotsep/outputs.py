@@ -1,5 +1,6 @@
 """Writers: everything a run used and produced, side by side in one directory,
-so that any result can be rerun from its own folder."""
+so that any result can be rerun from its own folder. Each file is written
+whole or not at all (sabotsep.files)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import numpy as np
 
 from sabotsep import __version__
 from sabotsep.case import Case
+from sabotsep.files import replacing, write_text
 from sabotsep.results import SimulationResult
 
 TRAJECTORY_CSV = "trajectory.csv"
@@ -29,11 +31,13 @@ def write_run(
     out.mkdir(parents=True, exist_ok=True)
     resolved = case.resolved()
     paths = {name: out / name for name in (TRAJECTORY_CSV, STEPS_CSV, SUMMARY_JSON, CASE_TOML)}
-    result.to_pandas().to_csv(paths[TRAJECTORY_CSV], index=False)
-    result.step_log_frame().to_csv(paths[STEPS_CSV], index=False)
+    with replacing(paths[TRAJECTORY_CSV]) as tmp:
+        result.to_pandas().to_csv(tmp, index=False)
+    with replacing(paths[STEPS_CSV]) as tmp:
+        result.step_log_frame().to_csv(tmp, index=False)
     header = f"# The resolved case of this run (sabotsep {__version__}): rerun it with\n"
     header += f"# sabotsep run {CASE_TOML}\n\n"
-    paths[CASE_TOML].write_text(header + resolved.to_toml(), encoding="utf-8")
+    write_text(paths[CASE_TOML], header + resolved.to_toml())
     summary = {
         **result.summary,
         "error": result.error,
@@ -48,9 +52,7 @@ def write_run(
         },
         "case": resolved.to_dict(),
     }
-    paths[SUMMARY_JSON].write_text(
-        json.dumps(summary, indent=2, default=_json_default) + "\n", encoding="utf-8"
-    )
+    write_text(paths[SUMMARY_JSON], json.dumps(summary, indent=2, default=_json_default) + "\n")
     if plot:
         from sabotsep.plotting import plot_trajectory
 

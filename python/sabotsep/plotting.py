@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from sabotsep.files import save_figure  # noqa: E402
 from sabotsep.results import SimulationResult  # noqa: E402
 
 MM_PER_INCH = 25.4  # exact
@@ -59,6 +60,6 @@ def trajectory_figure(result: SimulationResult, case_name: str, preset: str) -> 
 
 def plot_trajectory(result: SimulationResult, case_name: str, preset: str, path: Path) -> Path:
     figure = trajectory_figure(result, case_name, preset)
-    figure.savefig(path, dpi=120)
+    save_figure(figure, path, dpi=120)
     plt.close(figure)
     return path

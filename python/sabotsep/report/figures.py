@@ -17,6 +17,7 @@ import numpy as np  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from sabotsep.files import save_figure  # noqa: E402
 from sabotsep.plotting import M_PER_FOOT, MM_PER_INCH  # noqa: E402
 from sabotsep.report.paper import Comparison, Figure9, Study  # noqa: E402
 from sabotsep.report.sources import Curve  # noqa: E402
@@ -66,7 +67,7 @@ def _save(figure: Figure, axes: Axes, title: str, path: Path) -> Path:
     axes.set_title(title, fontsize="medium")
     axes.legend(loc="upper left", fontsize="small")
     figure.tight_layout()
-    figure.savefig(path, dpi=DPI)
+    save_figure(figure, path, dpi=DPI)
     plt.close(figure)
     return path
 
@@ -138,7 +139,7 @@ def figure9_steps(fig9: Figure9, path: Path) -> Path:
     )
     axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize="small")
     figure.tight_layout()
-    figure.savefig(path, dpi=DPI, bbox_inches="tight")
+    save_figure(figure, path, dpi=DPI, bbox_inches="tight")
     plt.close(figure)
     return path
 

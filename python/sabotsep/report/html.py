@@ -9,6 +9,7 @@ from html import escape
 from pathlib import Path
 from string import Template
 
+from sabotsep.files import write_text
 from sabotsep.report.figures import draw_all
 from sabotsep.report.paper import (
     NOT_REPRODUCED,
@@ -246,7 +247,7 @@ def write_cases(study: Study, out_dir: Path) -> None:
             f"# {run.key}: {run.label} (sabotsep {study.version}).\n"
             f"# Rerun with: sabotsep run {run.key}.toml\n\n"
         )
-        (out_dir / _case_file(run)).write_text(header + run.case.to_toml(), encoding="utf-8")
+        write_text(out_dir / _case_file(run), header + run.case.to_toml())
 
 
 def provenance_html(study: Study, command: str) -> str:
@@ -361,5 +362,5 @@ def write_report(study: Study, out_dir: str | Path) -> Path:
         provenance=provenance_html(study, command),
     )
     index = out / INDEX
-    index.write_text(page, encoding="utf-8")
+    write_text(index, page)
     return index

@@ -10,11 +10,13 @@ Values are numbers in the unit of the case's own value of the field.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pint
 
+from sabotsep.study.limits import check_run_count
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 from sabotsep.units import Quantity
 
@@ -65,6 +67,7 @@ def parse_vary(item: str, patcher: CasePatcher) -> Axis:
             count = 0
         if count < 1:
             raise StudyError(f"{where}: count {parts[2]!r}: expected a whole number ≥ 1")
+        check_run_count(count, f"{where}: count {count}")
         values = tuple(float(v) for v in np.linspace(start, stop, count))
     else:
         values = tuple(_number(p, unit, where) for p in spec.split(","))
@@ -75,6 +78,7 @@ def grid_design(axes: list[Axis]) -> list[dict[str, float]]:
     """Every combination of the axes' values, the last axis fastest."""
     if not axes:
         return [{}]
+    check_run_count(math.prod(len(a.values) for a in axes), "--vary: the grid's")
     return [
         dict(zip([a.path for a in axes], combo, strict=True))
         for combo in itertools.product(*(a.values for a in axes))
@@ -87,6 +91,7 @@ def lhs_design(axes: list[Axis], samples: int, seed: int) -> list[dict[str, floa
 
     if samples < 1:
         raise StudyError(f"--samples {samples}: expected at least 1")
+    check_run_count(samples, f"--samples {samples}")
     if not axes:
         raise StudyError("--design lhs: expected at least one --vary")
     unit = qmc.LatinHypercube(d=len(axes), seed=np.random.default_rng(seed)).random(samples)

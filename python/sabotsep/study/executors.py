@@ -6,6 +6,7 @@ stations) and comes back as plain columns; a chunk is the unit of retry.
 from __future__ import annotations
 
 import os
+import signal
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
@@ -15,6 +16,10 @@ Columns = dict[str, list[Any]]
 OnDone = Callable[[int, Columns], None]
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+
+
+class SchedulerUnreachable(RuntimeError):
+    """No Dask scheduler answered at the address given, within the timeout."""
 
 
 def run_chunk(problems: list[str], stations_m: list[float], threads: int | None) -> Columns:
@@ -59,6 +64,12 @@ def _bounded(
             yield f, pending.pop(f)
 
 
+def _ignore_interrupt() -> None:
+    """In a worker: Ctrl-C is for the parent, which stops the pool (and says
+    how to resume); a worker's own traceback would only bury that line."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class ProcessExecutor:
     """`--workers N` local processes, one core thread each."""
 
@@ -68,7 +79,7 @@ class ProcessExecutor:
         if workers < 1:
             raise ValueError(f"--workers {workers}: expected at least 1")
         self.workers = workers
-        self.pool = ProcessPoolExecutor(max_workers=workers)
+        self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupt)
 
     def run(self, chunks: Iterable[Chunk], stations_m: list[float], on_done: OnDone) -> None:
         def submit(chunk: Chunk) -> Future:
@@ -88,10 +99,29 @@ class DaskExecutor:
 
     name = "dask"
 
-    def __init__(self, address: Any, retries: int = 3, threads_per_task: int | None = 1) -> None:
+    def __init__(
+        self,
+        address: Any,
+        retries: int = 3,
+        threads_per_task: int | None = 1,
+        connect_timeout: float = 10.0,
+        scheduler_file: str | None = None,
+    ) -> None:
         from distributed import Client
 
-        self.client = address if isinstance(address, Client) else Client(address)
+        if isinstance(address, Client):
+            self.client = address
+        else:
+            where = f"--scheduler-file {scheduler_file}" if scheduler_file else address
+            try:
+                self.client = Client(
+                    address, scheduler_file=scheduler_file, timeout=connect_timeout
+                )
+            except (OSError, TimeoutError, ValueError) as err:
+                raise SchedulerUnreachable(
+                    f"cannot reach the Dask scheduler at {where} within {connect_timeout:g} s "
+                    f"({type(err).__name__}); is it running? (--connect-timeout sets the wait)"
+                ) from None
         self.owns_client = not isinstance(address, Client)
         self.retries = retries
         self.threads_per_task = threads_per_task
@@ -141,12 +171,19 @@ class DaskExecutor:
 
 
 def make_executor(
-    workers: int | None = None, scheduler: str | None = None, threads: int | None = None
+    workers: int | None = None,
+    scheduler: str | None = None,
+    threads: int | None = None,
+    scheduler_file: str | None = None,
+    connect_timeout: float = 10.0,
 ) -> ThreadExecutor | ProcessExecutor | DaskExecutor:
-    """--scheduler (or DASK_SCHEDULER_ADDRESS) > --workers > the thread pool."""
+    """--scheduler or --scheduler-file (or DASK_SCHEDULER_ADDRESS) > --workers >
+    the thread pool."""
+    if scheduler_file:
+        return DaskExecutor(None, scheduler_file=scheduler_file, connect_timeout=connect_timeout)
     address = scheduler or os.environ.get(SCHEDULER_ENV)
     if address:
-        return DaskExecutor(address)
+        return DaskExecutor(address, connect_timeout=connect_timeout)
     if workers is not None:
         return ProcessExecutor(workers)
     return ThreadExecutor(threads)

@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 
 from sabotsep.case import Case
+from sabotsep.files import InputFileError, read_text
 from sabotsep.study.designs import _number
+from sabotsep.study.limits import check_run_count
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 
 DISTRIBUTIONS = ("normal", "uniform", "triangular", "nominal")
@@ -98,6 +100,7 @@ def sample_rows(
         raise StudyError(f"--samples {count}: expected at least 1")
     if seed < 0:
         raise StudyError(f"--seed {seed}: expected a whole number ≥ 0")
+    check_run_count(count, f"--samples {count}")
     bounds = [(p.path, p.distribution, p.bounds(patcher)) for p in perturbations]
     rows = []
     for index in range(count):
@@ -140,9 +143,11 @@ def load_perturbations(path: str | Path) -> list[Perturbation]:
     """A TOML or JSON file: a list `perturb` of {path, distribution, parameters}."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_text(path)
         data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
-    except (OSError, ValueError) as err:
+    except InputFileError as err:
+        raise StudyError(f"--perturb {err}") from None
+    except ValueError as err:
         raise StudyError(f"--perturb {path}: cannot read: {err}") from None
     items = data if isinstance(data, list) else data.get("perturb")
     if not isinstance(items, list) or not items:

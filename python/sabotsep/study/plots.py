@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from sabotsep.files import save_figure
 from sabotsep.study.paths import StudyError
 from sabotsep.study.stats import OUTPUTS, convergence
 
@@ -31,7 +32,7 @@ def plot_xy(frame: pd.DataFrame, x: str, y: str, path: Path, x_unit: str = "") -
     ax.set_ylabel(y)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path
 
@@ -54,6 +55,6 @@ def plot_convergence(frame: pd.DataFrame, path: Path) -> Path:
     axes[-1, 0].set_xlabel("samples")
     axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path

@@ -5,12 +5,12 @@ written as each completes (atomically: a chunk file exists only whole), so
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
+from sabotsep.files import replacing, write_text
 from sabotsep.study.paths import StudyError
 
 MANIFEST = "study.json"
@@ -38,7 +38,7 @@ class ChunkStore:
                 )
         else:
             self.chunks.mkdir(parents=True, exist_ok=True)
-            _atomic_write(manifest, json.dumps(canon, indent=1).encode())
+            write_text(manifest, json.dumps(canon, indent=1))
         self.chunks.mkdir(parents=True, exist_ok=True)
 
     def _path(self, cid: int) -> Path:
@@ -48,17 +48,10 @@ class ChunkStore:
         return {int(p.stem.split("-")[1]) for p in self.chunks.glob("chunk-*.parquet")}
 
     def write(self, cid: int, frame: pd.DataFrame) -> None:
-        tmp = self._path(cid).with_suffix(".tmp")
-        frame.to_parquet(tmp, index=False)
-        os.replace(tmp, self._path(cid))
+        with replacing(self._path(cid)) as tmp:
+            frame.to_parquet(tmp, index=False)
 
     def assemble(self) -> pd.DataFrame:
         parts = [pd.read_parquet(self._path(c)) for c in sorted(self.done())]
         frame = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
         return frame.sort_values("run").reset_index(drop=True) if "run" in frame else frame
-
-
-def _atomic_write(path: Path, data: bytes) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sabotsep.files import write_text
 from sabotsep.view.plates import (
     REGIME_COLOURS,
     Crossing,
@@ -336,5 +337,5 @@ def write_page(figures, title: str, path: Path) -> Path:
         "<style>body{font-family:sans-serif;margin:1em}</style></head><body>"
         f"<h1>sabotsep: {html.escape(title)}</h1>\n{body}\n</body></html>\n"
     )
-    path.write_text(page, encoding="utf-8")
+    write_text(path, page)
     return path

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sabotsep.files import save_figure
 from sabotsep.view.scene import Scene, Track, ViewError, petal_mesh
 
 PLATE_PHI_STEPS = 24
@@ -158,7 +159,7 @@ def _save_plate(fig, ax, title: str, path: str | Path) -> Path:
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     out = Path(path)
-    fig.savefig(out, dpi=110)
+    save_figure(fig, out, dpi=110)
     plt.close(fig)
     return out
 

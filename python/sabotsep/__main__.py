@@ -1,0 +1,7 @@
+"""`python -m sabotsep`: the same as the `sabotsep` command."""
+
+import sys
+
+from sabotsep.cli import main
+
+sys.exit(main())

@@ -1,0 +1,114 @@
+"""Every input does something or is refused: each field of a case, changed
+a little, changes the run's trajectory or is refused by the case layer;
+the few that change neither are listed here with the reason they may not."""
+
+from __future__ import annotations
+
+import re
+import warnings
+
+import numpy as np
+import pytest
+
+from sabotsep import simulate
+from sabotsep.case import CaseError, CaseWarning, load_case
+
+warnings.simplefilter("ignore", CaseWarning)
+
+SHORT = {"solver.end_time": "1.5 ms"}
+# Fields that by design leave the trajectory unchanged, and why.
+DISPLAY_ONLY = {
+    "meta.name": "a label",
+    "meta.description": "a label",
+    "meta.source": "a label",
+    "models.preset": "the case is resolved: every field a preset sets is explicit",
+    "solver.max_steps": "a limit: changes a run only when reached",
+    "solver.end_time": "the runs are compared over their common span",
+    "petal.count": "derived from half_angle; a count that disagrees is refused",
+    "petal.half_angle": "another half angle is another petal count (refused or a new sabot)",
+}
+# Fields known to be ignored today; being made to count elsewhere (spin as
+# initial angular velocity, the profile's closure as a checked constraint).
+KNOWN_IGNORED = {
+    "petal.spin": "spin about the axis is not yet in the dynamics",
+    "petal.outer_length": "the profile's closure is not yet checked",
+}
+
+QUANTITY = re.compile(r"^(-?[0-9.eE+-]+) (.+)$")
+
+
+def leaves(data, prefix=""):
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield from leaves(v, f"{prefix}.{k}" if prefix else k)
+    elif isinstance(data, list) and data and isinstance(data[0], dict | list):
+        for i, v in enumerate(data):
+            yield from leaves(v, f"{prefix}[{i}]")
+    else:
+        yield prefix, data
+
+
+def nudged(value):
+    """A value a little different from `value`, of the same kind."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, int | float):
+        return value * 1.1 if value else 0.1
+    if isinstance(value, str):
+        m = QUANTITY.match(value)
+        if m:
+            number = float(m.group(1))
+            return f"{number * 1.1 if number else 0.1} {m.group(2)}"
+    if isinstance(value, list) and value:
+        return [nudged(value[0]), *value[1:]]
+    return None
+
+
+BASE = load_case("hvp_009").with_overrides(SHORT).resolved()
+FIELDS = [(p, v) for p, v in leaves(BASE.to_dict()) if nudged(v) is not None or p in DISPLAY_ONLY]
+
+
+def trajectory(case):
+    result = simulate(case)
+    frame = result.to_pandas()
+    return frame[["body", "t_s", "x_m", "r_m", "alpha_deg"]].reset_index(drop=True)
+
+
+@pytest.fixture(scope="module")
+def baseline():
+    return trajectory(BASE)
+
+
+def params():
+    for path, value in FIELDS:
+        marks = []
+        if path in KNOWN_IGNORED:
+            marks = [pytest.mark.xfail(reason=KNOWN_IGNORED[path], strict=False)]
+        yield pytest.param(path, value, id=path, marks=marks)
+
+
+def test_the_walk_covers_the_case():
+    assert len(FIELDS) >= 40
+
+
+@pytest.mark.parametrize("path,value", params())
+def test_a_changed_field_changes_the_run_or_is_refused(path, value, baseline):
+    if path in DISPLAY_ONLY:
+        pytest.skip(f"display-only: {DISPLAY_ONLY[path]}")
+    try:
+        case = BASE.with_overrides({path: nudged(value)})
+    except CaseError:
+        return  # refused: the field is checked against the others
+    changed = trajectory(case)
+    n = min(len(changed), len(baseline))
+    same = (
+        len(changed) == len(baseline)
+        and changed["body"].equals(baseline["body"])
+        and np.allclose(
+            changed.iloc[:n, 1:].to_numpy(float),
+            baseline.iloc[:n, 1:].to_numpy(float),
+            rtol=0,
+            atol=0,
+        )
+    )
+    assert not same, f"{path}: {value!r} -> {nudged(value)!r} changed nothing"
