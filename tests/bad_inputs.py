@@ -450,7 +450,7 @@ def deck_entries() -> list[Bad]:
         deck("latin1", good.encode() + b"\xe9\n", "offset"),
         deck("binary", b"\x00\x01\x02\xff", "offset"),
         deck("utf16", good.encode("utf-16"), "offset"),
-        deck("extra-line", good + "1 2 3\n"),
+        deck("extra-line-text", good + "abc def\n"),
         Bad(
             "deck:layout-mismatch",
             ("deck", "import", "{dir}/d.deck", "-o", "{dir}/c.toml", "--layout", "original"),
@@ -527,7 +527,26 @@ def perturbation_entries() -> list[Bad]:
         )
 
     entry = '[[perturb]]\npath = "freestream.pressure"\ndistribution = "normal"\n'
+    wild = entry + 'std = "1e6 torr"\n'  # draws the core takes, but no run survives
     return [
+        Bad(
+            "perturb:every-run-fails",
+            (
+                "montecarlo",
+                "hvp_009",
+                "--seed",
+                "1",
+                "--samples",
+                "2",
+                "--perturb",
+                "{dir}/p.toml",
+                "--out",
+                "{dir}/mc",
+            ),
+            "every run",
+            exit=1,
+            files={"p.toml": wild},
+        ),
         pert("empty", "", "perturb"),
         pert("not-toml", "[[perturb]\n", "perturb"),
         pert("not-json", "{", "perturb", ".json"),
@@ -546,7 +565,26 @@ def perturbation_entries() -> list[Bad]:
             "low",
         ),
         pert("latin1", entry.encode() + b"# \xe9\n", "offset"),
-        pert("draws-negative", entry + 'std = "1e6 torr"\n', "freestream.pressure"),
+        Bad(
+            "perturb:every-draw-refused",
+            (
+                "montecarlo",
+                "hvp_009",
+                "--seed",
+                "1",
+                "--samples",
+                "2",
+                "--perturb",
+                "{dir}/p.toml",
+                "--out",
+                "{dir}/mc",
+            ),
+            "freestream.pressure",
+            files={
+                "p.toml": entry.replace("normal", "uniform")
+                + 'low = "-20 torr"\nhigh = "-10 torr"\n'
+            },
+        ),
     ]
 
 

@@ -163,7 +163,8 @@ def test_unwritable_out_dir_is_a_one_line_failure(tmp_path, capsys, fake_simulat
     blocker = tmp_path / "file"
     blocker.write_text("not a directory")
     assert main(["run", "hvp_009", "--out", str(blocker / "sub")]) == EXIT_RUN_FAILED
-    assert capsys.readouterr().err.startswith("sabotsep: error: cannot write outputs")
+    err = capsys.readouterr().err
+    assert err.startswith("sabotsep: error: --out") and "Not a directory" in err
 
 
 def test_package_exports_the_simulation_entry_point():

@@ -180,8 +180,8 @@ def test_compare_refuses_points_beyond_the_run_unless_dropped(tmp_path, capsys):
     assert main([*argv, "--out", str(tmp_path / "c2"), "--drop-outside"]) == EXIT_OK
     err = capsys.readouterr().err
     assert "far" in err and "near" not in err
-    metrics = json.loads((tmp_path / "c2" / "comparison.json").read_text())["models"]
-    assert metrics["modified"]["dr"]["n"] == 1
+    written = json.loads((tmp_path / "c2" / "compare.json").read_text())
+    assert written["models"]["modified"]["dr"]["n"] == 1 and len(written["dropped"]) == 1
 
 
 def test_byte_order_marks_are_accepted(tmp_path):

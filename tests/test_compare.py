@@ -204,7 +204,8 @@ def test_calibrate_command_writes_json_and_case(tmp_path):
     toml = (tmp_path / "hvp_009_calibrated.toml").read_text()
     assert f"underside_factor = {p['value']!r}" in toml or "underside_factor" in toml
     # The calibrated case runs.
-    assert main(["run", str(tmp_path / "hvp_009_calibrated.toml"), "--out", str(tmp_path)]) == 0
+    calibrated = str(tmp_path / "hvp_009_calibrated.toml")
+    assert main(["run", calibrated, "--out", str(tmp_path / "run")]) == 0
 
 
 def test_calibrate_bad_requests_are_named(tmp_path):

@@ -381,7 +381,7 @@ def command_compare(args: argparse.Namespace) -> int:
         print(f"sabotsep: {err}", file=sys.stderr)
         return EXIT_RUN_FAILED
     for note in result.dropped:
-        log.warning(note)
+        log.warning(f"left out (--drop-outside): {note}")
     out_dir = _out_dir(args, "-compare")
     with output_folder(args, out_dir, "compare"):
         write_comparison(result, out_dir)
@@ -391,11 +391,23 @@ def command_compare(args: argparse.Namespace) -> int:
 
 
 def command_calibrate(args: argparse.Namespace) -> int:
-    from sabotsep.calibrate import CalibrationError, calibrate, write_calibration
+    from sabotsep.calibrate import (
+        CalibrationError,
+        calibrate,
+        make_parameter,
+        write_calibration,
+    )
 
     case = prepare_case(args)
     data = _load_data(args.data)
     names = [n.strip() for n in args.fit.split(",") if n.strip()]
+    if not names:
+        raise UsageError("--fit: name at least one parameter, e.g. --fit pulse_factor")
+    try:
+        for name in names:
+            make_parameter(case, name)
+    except CalibrationError as err:
+        raise UsageError(f"--fit: {err}") from None
     try:
         result = calibrate(case, data, names)
     except CalibrationError as err:
@@ -567,6 +579,10 @@ def _study_executor(args: argparse.Namespace) -> Any:
     )
 
 
+class StudyFailed(RuntimeError):
+    """Every run of a study failed: nothing to make statistics of."""
+
+
 class StudyStopped(Exception):
     """Ctrl-C during a study: its finished chunks are on disk."""
 
@@ -611,6 +627,11 @@ def _run_and_write(
             print(
                 f"{len(frame)} runs ({failed} failed) written to {args.out / table}.parquet, .csv"
             )
+            if failed:
+                first = frame["error"].dropna().iloc[0]
+                log.warning(f"{failed} of {len(frame)} runs failed; the first: {first}")
+            if failed == len(frame):
+                raise StudyFailed(f"every run of the study failed; the first: {first}")
             if then is not None:
                 then(frame)
     finally:

@@ -234,7 +234,12 @@ def write_comparison(cmp: Comparison, out_dir: Path) -> list[Path]:
     figure = comparison_figure(cmp)
     save_figure(figure, png, dpi=120)
     plt.close(figure)
-    payload = {"case": cmp.case_name, "data": cmp.data.path, "models": _finite(cmp.metrics)}
+    payload = {
+        "case": cmp.case_name,
+        "data": cmp.data.path,
+        "models": _finite(cmp.metrics),
+        "dropped": cmp.dropped,
+    }
     write_text(js, json.dumps(payload, indent=2) + "\n")
     with replacing(csv) as tmp:
         cmp.table().to_csv(tmp, index=False)
