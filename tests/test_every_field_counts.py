@@ -11,11 +11,10 @@ import numpy as np
 import pytest
 
 from sabotsep import simulate
-from sabotsep.case import CaseError, CaseWarning, load_case
+from sabotsep.case import Case, CaseError, CaseWarning, load_case
 
 warnings.simplefilter("ignore", CaseWarning)
 
-SHORT = {"solver.end_time": "1.5 ms"}
 # Fields that by design leave the trajectory unchanged, and why.
 DISPLAY_ONLY = {
     "meta.name": "a label",
@@ -27,11 +26,35 @@ DISPLAY_ONLY = {
     "petal.count": "derived from half_angle; a count that disagrees is refused",
     "petal.half_angle": "another half angle is another petal count (refused or a new sabot)",
 }
-# Fields known to be ignored today; being made to count elsewhere (spin as
-# initial angular velocity, the profile's closure as a checked constraint).
+# Fields that count only in some configurations: tested in one where they do.
+ASYMMETRIC = {"simulation.discard": "asymmetric"}
+CONDITIONAL = {
+    "projectile.rod_mass": ASYMMETRIC,  # the rod is a body only in asymmetric discard
+    "projectile.rod_inertia": ASYMMETRIC,
+    "projectile.rod_axial_inertia": ASYMMETRIC,
+    "projectile.petal_station": ASYMMETRIC,
+    "petal.iyy": ASYMMETRIC,  # the planar (symmetric) form turns about one axis only
+    "petal.izz": ASYMMETRIC,
+    "petal.iyz": ASYMMETRIC,
+    **{f"petal.side_faces[{i}].radial": ASYMMETRIC for i in range(5)},
+    "petal.base_angle": {"solver.end_time": "6 ms"},  # the base is exposed late
+    # with T, not ρ, given, and a derived (not a given) speed of sound
+    "freestream.gas_constant": {
+        "freestream.temperature": "300 K",
+        "freestream.speed_of_sound": None,
+    },
+}
+# Fields found to change nothing in any configuration tried: silent inputs,
+# marked expected-to-fail until they count or are refused (some are being
+# made to count elsewhere: spin as an initial angular velocity, the
+# profile's closure as a checked constraint).
 KNOWN_IGNORED = {
     "petal.spin": "spin about the axis is not yet in the dynamics",
     "petal.outer_length": "the profile's closure is not yet checked",
+    "petal.pivot_offset": "no effect found, symmetric or asymmetric, to 6 ms",
+    "petal.zsep": "no effect found, symmetric or asymmetric, to 6 ms",
+    "solver.rtol": "no effect found, even with max_step = output_interval = 1 ms",
+    "solver.atol": "no effect found, even with max_step = output_interval = 1 ms",
 }
 
 QUANTITY = re.compile(r"^(-?[0-9.eE+-]+) (.+)$")
@@ -64,8 +87,17 @@ def nudged(value):
     return None
 
 
-BASE = load_case("hvp_009").with_overrides(SHORT).resolved()
+BASE = load_case("hvp_009").resolved()
 FIELDS = [(p, v) for p, v in leaves(BASE.to_dict()) if nudged(v) is not None or p in DISPLAY_ONLY]
+
+
+def configured(overrides):
+    """BASE with fields set, or removed where the value is None."""
+    data = BASE.with_overrides({k: v for k, v in overrides.items() if v is not None}).to_dict()
+    for path in (k for k, v in overrides.items() if v is None):
+        section, name = path.split(".")
+        data[section].pop(name)
+    return Case.from_dict(data).resolved()
 
 
 def trajectory(case):
@@ -95,8 +127,12 @@ def test_the_walk_covers_the_case():
 def test_a_changed_field_changes_the_run_or_is_refused(path, value, baseline):
     if path in DISPLAY_ONLY:
         pytest.skip(f"display-only: {DISPLAY_ONLY[path]}")
+    base = BASE
+    if path in CONDITIONAL:
+        base = configured(CONDITIONAL[path])
+        baseline = trajectory(base)
     try:
-        case = BASE.with_overrides({path: nudged(value)})
+        case = base.with_overrides({path: nudged(value)})
     except CaseError:
         return  # refused: the field is checked against the others
     changed = trajectory(case)

@@ -17,7 +17,8 @@ README = Path(__file__).parent.parent / "README.md"
 def tour_commands() -> list[str]:
     text = README.read_text(encoding="utf-8")
     section = text[text.index("## A short tour") :]
-    block = section[section.index("```sh") + len("```sh") : section.index("```", 6)]
+    start = section.index("```sh") + len("```sh")
+    block = section[start : section.index("```", start)]
     block = block.replace("\\\n", " ")
     commands = []
     for line in block.splitlines():
