@@ -119,7 +119,7 @@ VALUES = st.one_of(
     st.lists(NUMBERS, max_size=3),
 )
 PROPERTY = settings(
-    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 
 

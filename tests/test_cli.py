@@ -152,9 +152,7 @@ def test_no_traceback_from_a_real_process():
 
 
 def test_run_help_lists_the_options(capsys):
-    with pytest.raises(SystemExit) as exit_info:
-        main(["run", "--help"])
-    assert exit_info.value.code == 0
+    assert main(["run", "--help"]) == 0
     out = capsys.readouterr().out
     assert all(option in out for option in ("--preset", "--set", "--out", "--plot"))
 

@@ -104,9 +104,7 @@ def test_new_onto_an_existing_file_needs_force(tmp_path):
 def test_a_refused_study_writes_nothing(tmp_path, bad, capsys):
     out = tmp_path / "mc"
     argv = ["montecarlo", "hvp_009", "--samples", "4", "--seed", "1", "--out", str(out), *bad]
-    with pytest.raises(SystemExit) as exit_:
-        main(argv)
-    assert exit_.value.code == EXIT_BAD_INPUT
+    assert main(argv) == EXIT_BAD_INPUT
     assert bad[0] in capsys.readouterr().err
     assert not out.exists()
 
@@ -222,3 +220,43 @@ def test_a_missing_tableau_file_is_bad_input(tmp_path, capsys):
     argv = ["run", "hvp_009", "--set", f'solver.method="{tmp_path / "t.toml"}"']
     assert main([*argv, "--out", str(tmp_path / "o")]) == EXIT_BAD_INPUT
     assert "solver.method" in capsys.readouterr().err
+
+
+def test_concurrent_runs_into_one_folder_leave_one_whole_result(tmp_path):
+    """Two runs of different cases into one folder at once (the race that
+    once mixed their files): each is refused or done, and the folder holds
+    one run's files, whole."""
+    cases = {"a": ("hvp_009", "370 torr"), "b": ("hvp_009", "420 torr")}
+    reference = {}
+    for key, (case, pressure) in cases.items():
+        out = tmp_path / f"ref-{key}"
+        assert main(["run", case, *SHORT, "--set", f"freestream.pressure={pressure}",
+                     "--out", str(out)]) == 0  # fmt: skip
+        reference[key] = (out / "trajectory.csv").read_bytes()
+    for attempt in range(3):
+        out = tmp_path / f"shared-{attempt}"
+        procs = [
+            subprocess.Popen(
+                [
+                    sys.executable,
+                    "-m",
+                    "sabotsep",
+                    "run",
+                    case,
+                    *SHORT,
+                    "--set",
+                    f"freestream.pressure={pressure}",
+                    "--out",
+                    str(out),
+                    "--force",
+                ],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.PIPE,
+                text=True,
+            )  # fmt: skip
+            for case, pressure in cases.values()
+        ]
+        results = [(p.wait(timeout=300), p.stderr.read()) for p in procs]
+        for code, err in results:
+            assert code == EXIT_OK or (code == EXIT_BAD_INPUT and "in use" in err), err
+        assert (out / "trajectory.csv").read_bytes() in reference.values()

@@ -212,4 +212,4 @@ def test_plate_dispersion_picture_and_statistics(tmp_path):
 def test_a_negative_plate_distance_is_refused(tmp_path, capsys):
     argv = ["montecarlo", "hvp_009", "--samples", "3", "--seed", "1", "--out", str(tmp_path)]
     assert main(argv + ["--plate=-1 m"]) != 0
-    assert "bad --plate '-1 m': expected a distance ≥ 0" in capsys.readouterr().err
+    assert "--plate: '-1 m': expected a distance ≥ 0" in capsys.readouterr().err

@@ -286,11 +286,11 @@ def test_bad_data_is_a_usage_error_naming_it(tmp_path, capsys):
     assert "none.csv" in capsys.readouterr().err
     data = tmp_path / "points.csv"
     data.write_text("x [m],dr [kg]\n1,2\n")
-    args = ["report", "paper", "--out", str(tmp_path), "--data", f"hvp_009={data}"]
+    args = ["report", "paper", "--out", str(tmp_path / "r"), "--data", f"hvp_009={data}"]
     assert main(args) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert "dr" in err and "kg" in err
-    assert not (tmp_path / "index.html").exists()
+    assert not (tmp_path / "r" / "index.html").exists()
 
 
 def test_measured_points_reach_their_figure_and_set_the_station(tmp_path):

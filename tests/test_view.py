@@ -292,12 +292,13 @@ def test_view_command_writes_offline_page_and_plates(run_dir, capsys):
 
 def test_view_command_bad_plate_unit(run_dir, capsys):
     assert main(["view", str(run_dir), "--plate", "3 kg"]) == 2
-    assert "bad --plate '3 kg'" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--plate: '3 kg'" in err and "expected a length" in err
 
 
 def test_view_command_missing_directory(tmp_path, capsys):
     assert main(["view", str(tmp_path / "nowhere")]) == 2
-    assert "trajectory.csv not found" in capsys.readouterr().err
+    assert "nowhere: no such folder" in capsys.readouterr().err
 
 
 def test_write_view_is_callable_directly(run_dir):

@@ -192,18 +192,37 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
 
     sweep = commands.add_parser("sweep", help="run a design over case fields")
     case_arguments(sweep)
-    sweep.add_argument("--vary", action="append", default=[], metavar="PATH=SPEC", required=True)
-    sweep.add_argument("--design", choices=("grid", "lhs"), default="grid")
-    sweep.add_argument("--samples", type=int, help="points of a Latin hypercube")
+    sweep.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="PATH=SPEC",
+        required=True,
+        help="a field and its values: start:stop:count (370torr:500torr:5) or a list a,b,c; "
+        "repeatable (a grid is their product)",
+    )
+    sweep.add_argument(
+        "--design", choices=("grid", "lhs"), default="grid", help="grid (default) or lhs"
+    )
+    sweep.add_argument(
+        "--samples", type=positive_int("--samples"), help="points of a Latin hypercube (lhs)"
+    )
     sweep.add_argument("--seed", type=int, default=0, help="seed of a Latin hypercube")
     scale_out(sweep)
 
     mc = commands.add_parser("montecarlo", help="Monte Carlo discard study")
     case_arguments(mc)
-    mc.add_argument("--samples", type=int, required=True)
-    mc.add_argument("--seed", type=int, required=True)
-    mc.add_argument("--perturb", type=Path, help="TOML/JSON perturbation file")
-    mc.add_argument("--discard", choices=("asymmetric", "symmetric"), default="asymmetric")
+    mc.add_argument("--samples", type=int, required=True, help="number of samples, e.g. 200")
+    mc.add_argument("--seed", type=int, required=True, help="seed of the draws, e.g. 1")
+    mc.add_argument(
+        "--perturb", type=Path, help="TOML/JSON perturbation file (default: docs/study.md)"
+    )
+    mc.add_argument(
+        "--discard",
+        choices=("asymmetric", "symmetric"),
+        default="asymmetric",
+        help="discard of every sample (default asymmetric)",
+    )
     mc.add_argument(
         "--plate",
         dest="plates",
@@ -810,7 +829,10 @@ def main(argv: list[str] | None = None) -> int:
     """The command's exit code: 0 done, 1 a run or a write failed, 2 bad input,
     130 interrupted."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as done:  # --help, --version, or an argument argparse refused
+        return done.code if isinstance(done.code, int) else EXIT_BAD_INPUT
     if args.command is None:
         parser.print_help()
         return EXIT_OK

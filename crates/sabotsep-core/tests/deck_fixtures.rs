@@ -7,7 +7,7 @@ use sabotsep_core::deck::{Deck, DeckError, Layout};
 
 fn fixture(name: &str) -> String {
     let path = format!(
-        "{}/../../tests/data/decks/{name}.deck",
+        "{}/../../python/sabotsep/examples/{name}.deck",
         env!("CARGO_MANIFEST_DIR")
     );
     std::fs::read_to_string(path).expect("fixture deck")

@@ -9,7 +9,7 @@ use sabotsep_core::deck::{field_map, Deck, Layout, COMMON_LINES};
 
 fn fixture(name: &str) -> Vec<u8> {
     let path = format!(
-        "{}/../../tests/data/decks/{name}.deck",
+        "{}/../../python/sabotsep/examples/{name}.deck",
         env!("CARGO_MANIFEST_DIR")
     );
     std::fs::read(path).expect("fixture deck")
