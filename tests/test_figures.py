@@ -277,6 +277,9 @@ def test_convergence_panels_are_labelled_in_words_and_fitted_units():
     )
     figure = StudyPlots(frame).convergence()
     labels = [a.get_ylabel() for a in figure.axes]
-    assert labels == ["rod jump angle (µrad)", "downrange distance of the last petal's free flight (m)"]
+    assert labels == [
+        "rod jump angle (µrad)",
+        "downrange distance of the last petal's free flight (m)",
+    ]
     mean = figure.axes[0].get_lines()[0].get_ydata()[-1]
     assert mean == pytest.approx(1e6 * frame["rod_jump_angle_rad"].mean())

@@ -33,6 +33,7 @@ from pydantic import (
 )
 
 from sabotsep import _core
+from sabotsep.files import InputFileError, read_text
 from sabotsep.problem import (
     CaseProblem,
     QuantityKind,
@@ -431,6 +432,12 @@ class Solver(_Section):
                 f"expected a tableau name ({', '.join(TABLEAU_NAMES)}) or a .json/.toml tableau "
                 f"file, got {method!r}"
             )
+        if user_file:  # refused here, as bad input, rather than when the run starts
+            try:
+                read_text(method)
+                _core.Tableau.from_file(method)
+            except (InputFileError, ValueError, OSError) as err:
+                raise ValueError(f"tableau file: {err}") from None
         return method
 
     @model_validator(mode="after")
@@ -543,6 +550,9 @@ class Case(_Section):
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], origin: str = "") -> Case:
         """Validate a parsed TOML document; errors become one CaseError."""
+        bad = _non_finite(data)
+        if bad:
+            raise CaseError([(p, f"expected a finite number, got {v!r}") for p, v in bad], origin)
         try:
             return cls.model_validate(data)
         except ValidationError as err:
@@ -633,6 +643,12 @@ class Case(_Section):
         return self.models.model_dump(exclude_none=True)
 
     def to_core_json(self) -> str:
+        bad = _non_finite(self.core_dict())  # e.g. a huge value that overflows in SI units
+        if bad:
+            raise CaseError(
+                [(p, f"is {v!r} in SI units: expected a finite number") for p, v in bad],
+                self.meta.name,
+            )
         return self.core_problem.problem_json()
 
     # ---- notebook display (sabotsep.display)
@@ -657,6 +673,17 @@ class Case(_Section):
 # Cases that are the result of `resolved()` (by id, held weakly): resolving
 # one again gives an equal case, so it is not validated again.
 _RESOLVED: weakref.WeakValueDictionary[int, Case] = weakref.WeakValueDictionary()
+
+
+def _non_finite(data: Any, path: str = "") -> list[tuple[str, float]]:
+    """(path, value) of every inf or nan number in nested dicts and lists."""
+    if isinstance(data, float):
+        return [] if math.isfinite(data) else [(path, data)]
+    if isinstance(data, Mapping):
+        return [bad for k, v in data.items() for bad in _non_finite(v, f"{path}.{k}".lstrip("."))]
+    if isinstance(data, list | tuple):
+        return [bad for i, v in enumerate(data) for bad in _non_finite(v, f"{path}[{i}]")]
+    return []
 
 
 # ---------------------------------------------------------------- loading cases
@@ -732,10 +759,11 @@ _LOADED_MAX = 64
 
 
 def _read_text(path: Path, shown: str) -> str:
+    """The file's text (a BOM accepted; bad bytes or a read error named, sabotsep.files)."""
     try:
-        return path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise CaseError([("", f"cannot read {shown!r}: {err.strerror}")]) from None
+        return read_text(path)
+    except InputFileError as err:
+        raise CaseError([("", str(err))], shown) from None
 
 
 def _validated(read: Any, origin: str, overrides: Mapping[str, Any]) -> Case:

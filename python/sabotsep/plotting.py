@@ -154,9 +154,9 @@ def panels(
 
 def save_figure(figure: Figure, path: str | Path, dpi: int = DPI) -> Path:
     """Write through the figure's own canvas (no pyplot, nothing to close)."""
-    out = Path(path)
-    figure.savefig(out, dpi=dpi)
-    return out
+    from sabotsep.files import save_figure as write_whole
+
+    return write_whole(figure, path, dpi=dpi)
 
 
 def add_feet_axis(axes: Axes) -> None:

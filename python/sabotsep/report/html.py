@@ -11,6 +11,8 @@ from string import Template
 from typing import Any
 
 from sabotsep.case import Case
+from sabotsep.files import write_text
+from sabotsep.plotting import save_figure
 from sabotsep.report.figures import draw_all
 from sabotsep.report.paper import (
     NOT_REPRODUCED,
@@ -244,7 +246,7 @@ def readings_html(study: Study, out_dir: Path) -> str:
     if found is None:
         return ""
     figure = out_dir / "readings.png"
-    found.figure().savefig(figure, dpi=110)
+    save_figure(found.figure(), figure)
     labels = [label for label, _ in TRENDS]
     rows, classes = [], []
     for r in found.runs:
@@ -298,7 +300,7 @@ def write_cases(study: Study, out_dir: Path) -> None:
             f"# {run.key}: {run.label} (sabotsep {study.version}).\n"
             f"# Rerun with: sabotsep run {run.key}.toml\n\n"
         )
-        (out_dir / _case_file(run)).write_text(header + run.case.to_toml(), encoding="utf-8")
+        write_text(out_dir / _case_file(run), header + run.case.to_toml())
 
 
 def _settings(case: Case) -> dict[str, Any]:
@@ -421,5 +423,5 @@ def write_report(study: Study, out_dir: str | Path) -> Path:
         provenance=provenance_html(study, command),
     )
     index = out / INDEX
-    index.write_text(page, encoding="utf-8")
+    write_text(index, page)
     return index

@@ -216,18 +216,15 @@ class ReadingsStudy:
 
     def save(self, out_dir: str | Path) -> list[Path]:
         """Write readings.csv, trends.csv and readings.png into out_dir."""
-        import io
-
-        from sabotsep.files import write_bytes, write_text
+        from sabotsep.files import write_text
+        from sabotsep.plotting import save_figure
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = [out / "readings.csv", out / "trends.csv", out / "readings.png"]
         write_text(paths[0], self.table().to_csv(index=False))
         write_text(paths[1], self.trends().to_csv(index=False))
-        png = io.BytesIO()
-        self.figure().savefig(png, format="png", dpi=110)
-        write_bytes(paths[2], png.getvalue())
+        save_figure(self.figure(), paths[2])
         return paths
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sabotsep.files import write_text
 from sabotsep.view.plates import (
     CONTACT_COLOUR,
     CONTACT_LABEL,
@@ -459,7 +460,7 @@ def write_page(figures, title: str, path: Path, plotly: str = "inline") -> dict[
         library = path.with_name(PLOTLY_JS)
         code = get_plotlyjs()
         if not library.is_file() or library.read_text(encoding="utf-8") != code:
-            library.write_text(code, encoding="utf-8")
+            write_text(library, code)
         written[PLOTLY_JS] = library
         script = f'<script type="text/javascript" src="{PLOTLY_JS}"></script>'
     body = "\n".join(f'<section class="figure">{d}</section>' for d in divs)
@@ -470,5 +471,5 @@ def write_page(figures, title: str, path: Path, plotly: str = "inline") -> dict[
         "<style>body{font-family:sans-serif;margin:1em}</style></head><body>"
         f"<h1>sabotsep: {html.escape(title)}</h1>\n{body}\n</body></html>\n"
     )
-    path.write_text(page, encoding="utf-8")
+    write_text(path, page)
     return written
