@@ -382,7 +382,7 @@ fn a_profile_that_does_not_close_is_refused() {
         // the gap is the change of outer length plus the data's own 0.19 mm
         let expected = (outer_ft - 0.34167) * FT + closed.base_closure_mismatch;
         assert!((gap - expected).abs() < 1e-9, "{gap} vs {expected}");
-        assert!((allowed - 0.005 * 0.3125 * FT).abs() < 1e-12);
+        assert!((allowed - 0.01 * 0.3125 * FT).abs() < 1e-12);
         let closing = 0.34167 * FT - closed.base_closure_mismatch;
         assert!((closing_outer_length - closing).abs() < 1e-9);
         let msg = err.to_string();

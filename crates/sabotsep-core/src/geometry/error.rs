@@ -14,7 +14,7 @@ pub enum GeometryError {
         "the petal profile does not close: the base cone (base_angle, from underside_length at \
          scoop_radii[0] out to the last scoop radius) ends at z = {base_end} m but the outer \
          surface (outer_length aft of the lip) ends at z = {outer_end} m, a gap of {gap} m \
-         beyond the {allowed} m allowed (0.5 % of underside_length); outer_length = \
+         beyond the {allowed} m allowed (1 % of underside_length); outer_length = \
          {closing_outer_length} m would close it"
     )]
     ProfileNotClosed {

@@ -15,8 +15,9 @@ const HALF_ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Largest gap between the base cone's outer edge and the outer surface's
 /// aft end, as a fraction of the underside length (model.md §5.1): the
-/// paper's sabots close to 0.2 % (HVP_009, 0.19 mm of 95 mm).
-pub const CLOSURE_TOLERANCE: f64 = 0.005;
+/// paper's data close to 0.63 % at worst (the original-layout deck of
+/// HVP_009, 0.60 mm of 95 mm).
+pub const CLOSURE_TOLERANCE: f64 = 0.01;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct PetalGeometry {
