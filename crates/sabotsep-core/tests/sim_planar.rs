@@ -13,6 +13,9 @@ const HVP_009: &str = include_str!("data/hvp_009.json");
 fn problem(attitude: &str) -> Problem {
     let mut spec: ProblemSpec = serde_json::from_str(HVP_009).expect("fixture parses");
     spec.models.attitude = attitude.into();
+    // rkf78's estimate misses much of its global error without a step cap
+    // (model.md §3.8); the cap keeps both forms' errors below the comparison's.
+    spec.solver.max_step = Some(1e-4);
     Problem::from_spec(&spec).expect("valid problem")
 }
 

@@ -19,7 +19,11 @@ fn last(tr: &Trajectory, body: &str, column: &str) -> f64 {
 
 #[test]
 fn two_integrators_and_tolerances_agree() {
-    let coarse = simulate(&Problem::from_spec(&spec()).unwrap());
+    // rkf78 with the former 1e-4 s cap: without it its estimate misses most
+    // of its global error here (model.md §3.8).
+    let mut coarse = spec();
+    coarse.solver.max_step = Some(1e-4);
+    let coarse = simulate(&Problem::from_spec(&coarse).unwrap());
     let mut fine = spec();
     fine.solver.method = "dopri54".into();
     fine.solver.rtol = 1e-10;
@@ -120,6 +124,7 @@ fn bad_fields_are_refused_by_name() {
 fn a_failed_integration_keeps_what_it_computed() {
     let mut s = spec();
     s.solver.max_steps = 6;
+    s.solver.max_step = Some(1e-4);
     let out = simulate(&Problem::from_spec(&s).unwrap());
     let msg = out.error.expect("fails");
     assert!(msg.contains("step"), "{msg}");
