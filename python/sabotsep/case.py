@@ -412,7 +412,7 @@ def presets() -> dict[str, dict[str, dict[str, Any]]]:
 class Solver(_Section):
     method: str | None = None  # unset: the preset's
     controller: _choice("solver.controller") | None = None  # unset: the preset's
-    propagate: _choice("solver.propagate") | None = None  # unset: the lower order
+    propagate: _choice("solver.propagate") | None = None  # unset: the preset's
     rtol: float = Field(default=1e-5, gt=0.0)
     atol: float = Field(default=1e-8, gt=0.0)
     first_step: PositiveTime = Field(default_factory=lambda: Quantity(5e-5, "s"))

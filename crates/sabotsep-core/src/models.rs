@@ -259,11 +259,13 @@ pub struct ModelSet {
     pub contact: Contact,
 }
 
-/// The integrator a preset names: a built-in table and its controller.
+/// The integrator a preset names: a built-in table, its controller and the
+/// solution of the pair that is carried on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolverSet {
     pub method: &'static str,
     pub controller: Controller,
+    pub propagate: Propagate,
 }
 
 impl Preset {
@@ -296,18 +298,23 @@ impl Preset {
         }
     }
 
-    /// The preset's integrator: the modified code's 7(8) pair with error
-    /// control, the original code's 5(6) pair (eqs. 25–26) with step
-    /// doubling and halving (model.md §3).
+    /// The preset's integrator (model.md §3, §8.9). The modified code's
+    /// error-controlled stepping with DOP853 carrying its 8th-order solution:
+    /// its combined estimate sees every stage, so the tolerance governs the
+    /// step with no step cap (rkf78's estimate sees 4 of 13 stages, §3.8);
+    /// the paper's Fehlberg pairs stay selectable for Figure 9. The original
+    /// code's 5(6) pair (eqs. 25–26) with step doubling and halving.
     pub fn solver(self) -> SolverSet {
         match self {
             Preset::Modified => SolverSet {
-                method: "rkf78",
+                method: "dop853",
                 controller: Controller::Standard,
+                propagate: Propagate::Higher,
             },
             Preset::Original => SolverSet {
                 method: "rkf56",
                 controller: Controller::Halving,
+                propagate: Propagate::Lower,
             },
         }
     }

@@ -191,7 +191,7 @@ impl ProblemSpec {
                 .clone()
                 .unwrap_or_else(|| solver.method.to_string()),
             controller: self.solver.controller.unwrap_or(solver.controller),
-            propagate: self.solver.propagate.unwrap_or_default(),
+            propagate: self.solver.propagate.unwrap_or(solver.propagate),
             discard,
         }
     }
