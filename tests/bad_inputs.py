@@ -92,7 +92,8 @@ def case_field_entries() -> list[Bad]:
         _set("petal.scoop_angles", "[]", "scoop_angles"),
         _set("petal.scoop_radii", '["1 ft"]', "scoop_radii"),
         _set("petal.side_faces[0].radial", '"-1 ft"', "side_faces[0].radial"),
-        _set("solver.first_step", '"1 s"', "first_step"),
+        # a first step larger than the largest step the case allows
+        _set("solver.max_step", '"1e-5 s"', "first_step"),
         _set("freestream.pressure", '"1e308 atm"', "freestream.pressure"),
         _set("petal.zsep", '"1e308 mi"', "zsep"),
         _set("projectile.velocity", '"1e307 mi/s"', "velocity"),

@@ -498,7 +498,7 @@ def test_show_states_what_the_preset_supplies():
     assert 'newtonian = "straight"' in models  # explicit: written, not a comment
     assert not any(line.startswith("# newtonian") for line in models)
     solver = text.split("[solver]\n", 1)[1].split("\n\n", 1)[0].splitlines()
-    assert '# method = "rkf78"' in solver and '# controller = "standard"' in solver
+    assert '# method = "dop853"' in solver and '# controller = "standard"' in solver
 
 
 def test_cylinder_side_faces_do_not_need_a_face_list():

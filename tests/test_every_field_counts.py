@@ -10,7 +10,7 @@ import warnings
 import numpy as np
 import pytest
 
-from sabotsep import simulate
+from sabotsep import ProblemError, simulate
 from sabotsep.case import Case, CaseError, CaseWarning, load_case
 
 warnings.simplefilter("ignore", CaseWarning)
@@ -49,12 +49,8 @@ CONDITIONAL = {
 # made to count elsewhere: spin as an initial angular velocity, the
 # profile's closure as a checked constraint).
 KNOWN_IGNORED = {
-    "petal.spin": "spin about the axis is not yet in the dynamics",
-    "petal.outer_length": "the profile's closure is not yet checked",
     "petal.pivot_offset": "no effect found, symmetric or asymmetric, to 6 ms",
     "petal.zsep": "no effect found, symmetric or asymmetric, to 6 ms",
-    "solver.rtol": "no effect found, even with max_step = output_interval = 1 ms",
-    "solver.atol": "no effect found, even with max_step = output_interval = 1 ms",
 }
 
 QUANTITY = re.compile(r"^(-?[0-9.eE+-]+) (.+)$")
@@ -115,7 +111,7 @@ def params():
     for path, value in FIELDS:
         marks = []
         if path in KNOWN_IGNORED:
-            marks = [pytest.mark.xfail(reason=KNOWN_IGNORED[path], strict=False)]
+            marks = [pytest.mark.xfail(reason=KNOWN_IGNORED[path], strict=True)]
         yield pytest.param(path, value, id=path, marks=marks)
 
 
@@ -133,9 +129,9 @@ def test_a_changed_field_changes_the_run_or_is_refused(path, value, baseline):
         baseline = trajectory(base)
     try:
         case = base.with_overrides({path: nudged(value)})
-    except CaseError:
-        return  # refused: the field is checked against the others
-    changed = trajectory(case)
+        changed = trajectory(case)
+    except (CaseError, ProblemError):
+        return  # refused: the field is checked against the others (here or in the core)
     n = min(len(changed), len(baseline))
     same = (
         len(changed) == len(baseline)

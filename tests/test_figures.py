@@ -32,7 +32,7 @@ from sabotsep.view.plates import SIGMA_LEVELS, dispersion_ellipse, dispersion_fi
 
 pytestmark = pytest.mark.filterwarnings("ignore::sabotsep.case.CaseWarning")
 
-DATA = Path(__file__).parent / "data" / "hvp_009_synthetic.csv"
+DATA = Path(__file__).parent.parent / "python" / "sabotsep" / "examples" / "hvp_009_synthetic.csv"
 ASYMMETRIC = {
     "simulation.discard": "asymmetric",
     "initial.release_delay": ["0 s", "10 us", "0 s", "0 s"],

@@ -196,7 +196,7 @@ def test_summary_json_carries_case_models_and_version(tmp_path):
     assert summary["models"]["scoop_geometry"] == "segments"
     # the attitude form as run, though the resolved case leaves it unset
     assert summary["models"]["attitude"] == "planar"
-    assert summary["solver"]["method"] == "rkf78"
+    assert summary["solver"]["method"] == "dop853"
     assert Case.from_dict(summary["case"]) == case.resolved()
     assert tomllib.loads(paths["case.toml"].read_text()) == summary["case"]
 

@@ -123,8 +123,9 @@ WRITTEN_OUT = {
         "models.pulse": "zukoski",
         "models.pulse_factor": 1.0,
         "models.underside_factor": 1.0,
-        "solver.method": "rkf78",
+        "solver.method": "dop853",
         "solver.controller": "standard",
+        "solver.propagate": "higher",
     },
     "original": {
         "models.scoop_geometry": "single_cone",
@@ -136,6 +137,7 @@ WRITTEN_OUT = {
         "models.underside_factor": 1.0,
         "solver.method": "rkf56",
         "solver.controller": "halving",
+        "solver.propagate": "lower",
     },
 }
 

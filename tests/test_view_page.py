@@ -118,9 +118,8 @@ def test_view_command_takes_plotly_directory(tmp_path, capsys):
     assert main(["view", str(tmp_path), "--plotly", "directory"]) == 0
     assert (tmp_path / PLOTLY_JS).is_file()
     assert PLOTLY_JS in capsys.readouterr().out
-    with pytest.raises(SystemExit) as refused:  # argparse refuses it
-        main(["view", str(tmp_path), "--plotly", "cdn"])
-    assert refused.value.code == 2
+    refused = main(["view", str(tmp_path), "--plotly", "cdn"])  # argparse refuses it
+    assert refused == 2
     assert "invalid choice: 'cdn'" in capsys.readouterr().err
 
 

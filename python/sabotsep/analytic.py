@@ -98,14 +98,10 @@ def analytic_figure(result: AnalyticResult) -> Any:
 
 def write_analytic(result: AnalyticResult, out_dir: Path) -> list[Path]:
     """``analytic.csv`` and ``analytic.png`` in ``out_dir``."""
-    import matplotlib.pyplot as plt
-
     out_dir.mkdir(parents=True, exist_ok=True)
     csv = out_dir / "analytic.csv"
     with replacing(csv) as tmp:
         result.to_pandas().to_csv(tmp, index=False)
     png = out_dir / "analytic.png"
-    figure = analytic_figure(result)
-    save_figure(figure, png, dpi=120)
-    plt.close(figure)
+    save_figure(analytic_figure(result), png, dpi=120)
     return [csv, png]

@@ -38,7 +38,7 @@ def write_run(
         result.write_step_log_csv(tmp)
     header = f"# The resolved case of this run (sabotsep {__version__}): rerun it with\n"
     header += f"# sabotsep run {CASE_TOML}\n\n"
-    write_text(paths[CASE_TOML], header + resolved.to_toml())
+    write_text(paths[CASE_TOML], header + resolved.show_toml())
     summary = {
         **result.summary,
         "error": result.error,

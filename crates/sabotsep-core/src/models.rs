@@ -357,10 +357,11 @@ mod tests {
         round_trips::<Attitude>();
         round_trips::<Interaction>();
         round_trips::<Pivot>();
+        round_trips::<Contact>();
         round_trips::<Controller>();
         round_trips::<Propagate>();
         round_trips::<Discard>();
-        assert_eq!(all_choices().len(), 15);
+        assert_eq!(all_choices().len(), 16);
     }
 
     #[test]
