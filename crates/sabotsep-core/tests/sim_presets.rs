@@ -27,8 +27,8 @@ fn written_out(preset: &str) -> (Value, Value) {
         }),
     };
     let solver = match preset {
-        "modified" => json!({"method": "rkf78", "controller": "standard"}),
-        _ => json!({"method": "rkf56", "controller": "halving"}),
+        "modified" => json!({"method": "dop853", "controller": "standard", "propagate": "higher"}),
+        _ => json!({"method": "rkf56", "controller": "halving", "propagate": "lower"}),
     };
     (models, solver)
 }
@@ -96,6 +96,6 @@ fn explicit_choices_win_and_the_rest_follow_the_preset() {
     assert_eq!(c.models.scoop_geometry, ScoopGeometry::Segments);
     assert_eq!(
         (c.method.as_str(), c.controller),
-        ("rkf78", Controller::Standard)
+        ("dop853", Controller::Standard)
     );
 }
