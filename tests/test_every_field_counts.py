@@ -20,7 +20,9 @@ DISPLAY_ONLY = {
     "meta.name": "a label",
     "meta.description": "a label",
     "meta.source": "a label",
-    "models.preset": "the case is resolved: every field a preset sets is explicit",
+    "models.preset": "a name, not a number: test_simulate runs each preset against its choices",
+    "petal.pivot_offset": "the deck's XOFF, carried for the deck round trip (model.md §5.8)",
+    "petal.zsep": "the deck's ZSEP, carried for the deck round trip (model.md §5.8)",
     "solver.max_steps": "a limit: changes a run only when reached",
     "solver.end_time": "the runs are compared over their common span",
     "petal.count": "derived from half_angle; a count that disagrees is refused",
@@ -48,10 +50,7 @@ CONDITIONAL = {
 # marked expected-to-fail until they count or are refused (some are being
 # made to count elsewhere: spin as an initial angular velocity, the
 # profile's closure as a checked constraint).
-KNOWN_IGNORED = {
-    "petal.pivot_offset": "no effect found, symmetric or asymmetric, to 6 ms",
-    "petal.zsep": "no effect found, symmetric or asymmetric, to 6 ms",
-}
+KNOWN_IGNORED = {}
 
 QUANTITY = re.compile(r"^(-?[0-9.eE+-]+) (.+)$")
 
