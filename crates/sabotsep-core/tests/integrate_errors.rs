@@ -252,6 +252,17 @@ fn user_table_from_toml_and_json_files() {
         Tableau::from_file(&json_path).unwrap(),
         builtin("rkf45").unwrap()
     );
+    // a byte-order mark in front of either format is accepted
+    let bom_toml = dir.join("heun_bom.toml");
+    std::fs::write(&bom_toml, format!("\u{feff}{GOOD_TOML}")).unwrap();
+    assert_eq!(Tableau::from_file(&bom_toml).unwrap(), t);
+    let bom_json = dir.join("rkf45_bom.json");
+    let json = include_str!("../data/tableaus/rkf45.json");
+    std::fs::write(&bom_json, format!("\u{feff}{json}")).unwrap();
+    assert_eq!(
+        Tableau::from_file(&bom_json).unwrap(),
+        builtin("rkf45").unwrap()
+    );
     let bad_ext = dir.join("table.txt");
     std::fs::write(&bad_ext, GOOD_TOML).unwrap();
     assert!(matches!(

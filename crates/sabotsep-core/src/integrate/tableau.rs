@@ -334,9 +334,11 @@ impl Tableau {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
+        // A UTF-8 byte-order mark (some editors write one) is not part of the data.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         match path.extension().and_then(|e| e.to_str()) {
-            Some("json") => Self::from_json_str(&text),
-            Some("toml") => Self::from_toml_str(&text),
+            Some("json") => Self::from_json_str(text),
+            Some("toml") => Self::from_toml_str(text),
             other => Err(TableauError::FileType {
                 extension: other.unwrap_or("").to_string(),
             }),
