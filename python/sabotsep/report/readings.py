@@ -116,13 +116,9 @@ class ReadingRun:
         row: dict[str, Any] = {"reading": self.reading.name, **self.choices}
         end = float(curve.x_m[-1])
         for x in (*STATIONS_M, end):
-            if x > end:
-                dr, alpha = None, None
-            else:
-                dr, alpha = curve.at(x)
-                dr, alpha = 1e3 * dr, alpha
             label = "end" if x == end else f"{x:g}m"
-            row[f"dr_mm@{label}"] = dr
+            dr, alpha = curve.at(x) if x <= end else (None, None)
+            row[f"dr_mm@{label}"] = None if dr is None else 1e3 * dr
             row[f"alpha_deg@{label}"] = alpha
         row["end_x_m"] = end
         margin = float(track["switch_margin_N"].iloc[0])
@@ -132,9 +128,8 @@ class ReadingRun:
         row["switch_margin_t0_fraction"] = margin / abs(radial) if radial else None
         row["n_steps"] = int(summary["n_steps"])
         if self.comparison.original is not None:
-            ox, oend = self.comparison.original.curve, None
-            oend = float(ox.x_m[-1])
-            odr, oalpha = ox.at(min(end, oend))
+            original = self.comparison.original.curve
+            odr, oalpha = original.at(min(end, float(original.x_m[-1])))
             row["original_dr_mm@end"] = 1e3 * odr
             row["original_alpha_deg@end"] = oalpha
         for label, index in TRENDS:
