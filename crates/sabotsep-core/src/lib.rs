@@ -10,6 +10,7 @@ pub mod batch;
 pub mod deck;
 pub mod dynamics;
 mod finite;
+pub mod freestream;
 pub mod gas;
 pub mod geometry;
 pub mod integrate;

@@ -82,11 +82,11 @@ fn hvp_016_forward_ramp_goes_aft_and_underside_starts_at_o() {
 fn pivot_cg_and_carried_values() {
     let spec = hvp_009();
     let p = PetalGeometry::new(&spec).unwrap();
-    assert_eq!(p.cg.y, spec.cg_radius);
-    assert_eq!(p.cg.z, spec.cg_axial);
+    assert_eq!(Some(p.cg.y), spec.cg_radius);
+    assert_eq!(Some(p.cg.z), spec.cg_axial);
     assert_eq!(p.pivot.x, 0.0);
     assert_eq!(p.pivot.y, spec.scoop_radii[0]);
-    assert!((p.pivot.z - (spec.cg_axial - spec.pivot_offset)).abs() < 1e-15);
+    assert!((p.pivot.z - (spec.cg_axial.unwrap() - spec.pivot_offset)).abs() < 1e-15);
     assert!(p.pivot.z > p.underside.z0 && p.pivot.z < p.underside.z1);
     assert_eq!(p.zsep, spec.zsep);
     assert_eq!(p.side_faces.len(), 5);
@@ -174,7 +174,7 @@ fn bad_specs_are_rejected_with_the_quantity_named() {
         )
     });
     let mut s = base();
-    s.mass = -1.0;
+    s.mass = Some(-1.0);
     expect_err(&s, |e| matches!(e, E::NotPositive { field: "mass", .. }));
     let mut s = base();
     s.underside_length = 0.0;
@@ -199,7 +199,7 @@ fn bad_specs_are_rejected_with_the_quantity_named() {
         )
     });
     let mut s = base();
-    s.iyz = 1.0;
+    s.iyz = Some(1.0);
     expect_err(&s, |e| matches!(e, E::Mass(_)));
     let mut s = base();
     (s.count, s.half_angle) = (Some(1), None);
@@ -229,7 +229,7 @@ fn bad_specs_are_rejected_with_the_quantity_named() {
         matches!(e, E::ProfileSelfIntersecting { .. } | E::ProfileArea { .. })
     });
     let mut s = base();
-    s.cg_radius = 0.1;
+    s.cg_radius = Some(0.1);
     expect_err(&s, |e| {
         matches!(
             e,
@@ -240,7 +240,7 @@ fn bad_specs_are_rejected_with_the_quantity_named() {
         )
     });
     let mut s = base();
-    s.cg_axial = 0.1;
+    s.cg_axial = Some(0.1);
     expect_err(&s, |e| {
         matches!(
             e,
@@ -274,13 +274,19 @@ fn bad_specs_are_rejected_with_the_quantity_named() {
     });
     let mut s = base();
     s.mass_properties = "computed".into();
+    expect_err(&s, |e| matches!(e, E::GivenWithComputed("mass")));
+    clear_given_mass(&mut s);
     expect_err(&s, |e| matches!(e, E::ComputedWithoutDensity));
+    let mut s = base();
+    s.izz = None;
+    expect_err(&s, |e| matches!(e, E::GivenMassMissing("izz")));
     let mut s = base();
     s.mass_properties = "measured".into();
     expect_err(&s, |e| matches!(e, E::UnknownMassSource(_)));
     let mut s = base();
     s.density = Some(-5.0);
     s.mass_properties = "computed".into();
+    clear_given_mass(&mut s);
     expect_err(&s, |e| {
         matches!(
             e,
@@ -317,6 +323,7 @@ fn half_angle_alone_gives_the_count() {
 fn computed_mass_properties_use_the_profile_solid() {
     let mut s = hvp_009();
     s.mass_properties = "computed".into();
+    clear_given_mass(&mut s);
     s.density = Some(2700.0);
     let p = PetalGeometry::new(&s).unwrap();
     let solid = p.solid().at_density(2700.0).unwrap();
@@ -328,6 +335,17 @@ fn computed_mass_properties_use_the_profile_solid() {
     s.profile = Some(vec![[r1, -0.09], [r3, -0.09], [r3, 0.0], [r1, 0.0]]);
     let q = PetalGeometry::new(&s).unwrap();
     assert!((q.cg.z + 0.045).abs() < 1e-12);
+}
+
+/// A spec whose mass properties are to be computed gives none of them.
+fn clear_given_mass(s: &mut PetalSpec) {
+    s.mass = None;
+    s.cg_radius = None;
+    s.cg_axial = None;
+    s.ixx = None;
+    s.iyy = None;
+    s.izz = None;
+    s.iyz = None;
 }
 
 /// JSON as the case layer writes it (SI, radians).

@@ -31,8 +31,8 @@ const ROD_LENGTH: f64 = 0.1;
 fn hvp_009(discard: &str, tol: f64, end_time: f64) -> ProblemSpec {
     let mut petal = geometry_common::hvp_009();
     // ZBAR is the cg forward of the aft end (model.md §5), as the case file.
-    petal.cg_axial = -(0.3125 - 0.190992) * FT;
-    petal.mass = 3.125173e-3 * geometry_common::SLUG;
+    petal.cg_axial = Some(-(0.3125 - 0.190992) * FT);
+    petal.mass = Some(3.125173e-3 * geometry_common::SLUG);
     let r1 = 0.009875 * FT;
     let rod_mass = TUNGSTEN * std::f64::consts::PI * r1 * r1 * ROD_LENGTH;
     ProblemSpec {

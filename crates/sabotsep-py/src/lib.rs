@@ -7,6 +7,7 @@ mod analytic;
 mod batch;
 mod deck;
 mod errors;
+mod freestream;
 mod gas;
 mod integrate;
 mod models;
@@ -20,6 +21,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     batch::register(m)?;
     deck::register(m)?;
     errors::register(m)?;
+    freestream::register(m)?;
     gas::register(m)?;
     integrate::register(m)?;
     models::register(m)?;

@@ -85,6 +85,13 @@ pub enum GeometryError {
     UnknownMassSource(String),
     #[error("mass_properties = \"computed\" needs a density, none given")]
     ComputedWithoutDensity,
+    #[error("mass_properties = \"given\" needs {0}, none given")]
+    GivenMassMissing(&'static str),
+    #[error(
+        "{0} is given but mass_properties = \"computed\" computes it from the profile and \
+         density: remove it, or set mass_properties = \"given\""
+    )]
+    GivenWithComputed(&'static str),
     #[error(transparent)]
     Mass(#[from] MassError),
 }

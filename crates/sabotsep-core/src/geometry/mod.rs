@@ -6,7 +6,8 @@
 //! Submodules, one concern each: `spec` (the input data), `error`,
 //! `polygon` (meridional polygons and their area moments), `solid` (mass
 //! properties of a polygon swept over φ), `petal` (the validated petal),
-//! `compare` (computed against given mass properties).
+//! `side_faces` (side faces cut from the profile), `compare` (computed
+//! against given mass properties).
 
 use nalgebra::Vector3;
 
@@ -14,6 +15,7 @@ pub mod compare;
 pub mod error;
 pub mod petal;
 pub mod polygon;
+pub mod side_faces;
 pub mod solid;
 pub mod spec;
 
@@ -21,8 +23,9 @@ pub use compare::{compare_mass_properties, MassComparison};
 pub use error::GeometryError;
 pub use petal::{PetalGeometry, MAX_SCOOP_SEGMENTS};
 pub use polygon::Polygon;
+pub use side_faces::{profile_side_faces, COMPUTED_SIDE_FACE_COUNT};
 pub use solid::{SolidProperties, SweptSolid};
-pub use spec::{MassPropertiesSource, PetalSpec, SideFaceSpec};
+pub use spec::{MassPropertiesSource, PetalSpec, SideFaceSpec, SideFacesSource, GIVEN_MASS_FIELDS};
 
 /// A conical strip (frustum band) r ∈ [r0, r1], φ ∈ [−φo, φo], whose meridian
 /// makes the paper's front-scoop angle θ: its normal, before `outward_sign`,

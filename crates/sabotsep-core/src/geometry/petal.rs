@@ -3,8 +3,9 @@
 
 use super::error::{finite, positive, GeometryError};
 use super::polygon::Polygon;
+use super::side_faces::{profile_side_faces, COMPUTED_SIDE_FACE_COUNT};
 use super::solid::SweptSolid;
-use super::spec::{MassPropertiesSource, PetalSpec};
+use super::spec::{MassPropertiesSource, PetalSpec, SideFacesSource, GIVEN_MASS_FIELDS};
 use super::{ConicalStrip, CylinderBand, SideFace};
 use crate::dynamics::mass::MassProperties;
 use nalgebra::Vector3;
@@ -36,8 +37,9 @@ pub struct PetalGeometry {
     /// z of the base cone's outer edge minus z of the outer surface's aft
     /// end, m: zero when the two lengths and θb close the profile.
     pub base_closure_mismatch: f64,
-    /// The given side faces (one side).
+    /// The side faces (one side): the spec's, or cut from the profile.
     pub side_faces: Vec<SideFace>,
+    pub side_faces_source: SideFacesSource,
     /// The meridional profile: the spec's, or the simple one (model.md §5.2).
     pub profile: Polygon,
     /// Centre of gravity in B, m.
@@ -105,41 +107,38 @@ impl PetalGeometry {
             });
         }
 
-        let side_faces = spec
-            .side_faces
-            .iter()
-            .enumerate()
-            .map(|(index, f)| {
-                if !(f.area.is_finite() && f.area > 0.0) {
-                    return Err(GeometryError::SideFaceArea {
-                        index,
-                        value: f.area,
-                    });
-                }
-                Ok(SideFace {
-                    area: f.area,
-                    z: finite("side_faces.axial", f.axial)?,
-                    r: finite("side_faces.radial", f.radial)?,
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-
         let simple = Polygon::new("simple", &simple_profile(&scoop, &outer, &underside))?;
         let profile = match &spec.profile {
             Some(vs) => Polygon::new("given", vs)?,
             None => simple,
         };
 
+        // model.md §5.5.1: no side faces given, the profile's own, in pieces.
+        let (side_faces, side_faces_source) = if spec.side_faces.is_empty() {
+            let computed = profile_side_faces(&profile, COMPUTED_SIDE_FACE_COUNT);
+            (computed, SideFacesSource::Computed)
+        } else {
+            (given_side_faces(spec)?, SideFacesSource::Given)
+        };
+
         let mass_source = MassPropertiesSource::parse(&spec.mass_properties)?;
         let (mass_properties, cg_radius, cg_axial) = match mass_source {
             MassPropertiesSource::Given => {
-                positive("mass", spec.mass)?;
-                let mp = MassProperties::new(spec.mass, spec.ixx, spec.iyy, spec.izz, spec.iyz)?;
-                let cg_radius = finite("cg_radius", spec.cg_radius)?;
-                let cg_axial = finite("cg_axial", spec.cg_axial)?;
-                (mp, cg_radius, cg_axial)
+                let [mass, cg_radius, cg_axial, ixx, iyy, izz, iyz] = given_mass_values(spec)?;
+                positive("mass", mass)?;
+                let mp = MassProperties::new(mass, ixx, iyy, izz, iyz)?;
+                (
+                    mp,
+                    finite("cg_radius", cg_radius)?,
+                    finite("cg_axial", cg_axial)?,
+                )
             }
             MassPropertiesSource::Computed => {
+                // model.md §5.7: every input does something or is refused.
+                let given = GIVEN_MASS_FIELDS.iter().zip(spec.given_mass_values());
+                if let Some((field, _)) = given.into_iter().find(|(_, v)| v.is_some()) {
+                    return Err(GeometryError::GivenWithComputed(field));
+                }
                 let density = spec.density.ok_or(GeometryError::ComputedWithoutDensity)?;
                 let solid = SweptSolid::new(&profile, half_angle)?.at_density(density)?;
                 (solid.mass_properties, solid.cg_radius, solid.cg_axial)
@@ -170,6 +169,7 @@ impl PetalGeometry {
             base,
             base_closure_mismatch,
             side_faces,
+            side_faces_source,
             profile,
             cg: Vector3::new(0.0, cg_radius, cg_axial),
             pivot: Vector3::new(0.0, r_in, pivot_z),
@@ -214,6 +214,18 @@ impl PetalGeometry {
         }
     }
 
+    /// The petal seen from the front, looking aft: the annular sector
+    /// r ∈ [R1, R_last], φ ∈ [−φo, φo] as closed (x, y) = (r sin φ, r cos φ)
+    /// points, `per_arc` (≥ 2) along each arc, outer arc first.
+    pub fn front_outline(&self, per_arc: usize) -> Vec<[f64; 2]> {
+        let n = per_arc.max(2);
+        let phi = |i: usize| -self.half_angle + 2.0 * self.half_angle * i as f64 / (n - 1) as f64;
+        let point = |r: f64, p: f64| [r * p.sin(), r * p.cos()];
+        let outer = (0..n).map(|i| point(self.outer.r, phi(i)));
+        let inner = (0..n).rev().map(|i| point(self.underside.r, phi(i)));
+        outer.chain(inner).collect()
+    }
+
     /// The volume integrals of the profile swept over ±φo.
     pub fn solid(&self) -> SweptSolid {
         SweptSolid::new(&self.profile, self.half_angle)
@@ -234,6 +246,40 @@ pub fn simple_profile(
     vs.push([outer.r, outer.z0]);
     vs.push([underside.r, underside.z0]);
     vs
+}
+
+/// The spec's side faces, each area positive and each centroid finite.
+fn given_side_faces(spec: &PetalSpec) -> Result<Vec<SideFace>, GeometryError> {
+    spec.side_faces
+        .iter()
+        .enumerate()
+        .map(|(index, f)| {
+            if !(f.area.is_finite() && f.area > 0.0) {
+                return Err(GeometryError::SideFaceArea {
+                    index,
+                    value: f.area,
+                });
+            }
+            Ok(SideFace {
+                area: f.area,
+                z: finite("side_faces.axial", f.axial)?,
+                r: finite("side_faces.radial", f.radial)?,
+            })
+        })
+        .collect()
+}
+
+/// The given mass properties, each required (mass_properties = "given").
+fn given_mass_values(spec: &PetalSpec) -> Result<[f64; 7], GeometryError> {
+    let mut out = [0.0; 7];
+    for ((slot, value), field) in out
+        .iter_mut()
+        .zip(spec.given_mass_values())
+        .zip(GIVEN_MASS_FIELDS)
+    {
+        *slot = value.ok_or(GeometryError::GivenMassMissing(field))?;
+    }
+    Ok(out)
 }
 
 fn petal_count(

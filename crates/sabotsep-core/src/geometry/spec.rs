@@ -34,20 +34,32 @@ pub struct PetalSpec {
     pub underside_length: f64,
     /// From the front lip aft to the outer surface's aft end, m.
     pub outer_length: f64,
+    /// The given mass properties (model.md §5.7): each required when
+    /// `mass_properties` is "given", each refused when it is "computed".
     /// kg.
-    pub mass: f64,
+    #[serde(default)]
+    pub mass: Option<f64>,
     /// cg at (0, cg_radius, cg_axial) in B, m.
-    pub cg_radius: f64,
-    pub cg_axial: f64,
+    #[serde(default)]
+    pub cg_radius: Option<f64>,
+    #[serde(default)]
+    pub cg_axial: Option<f64>,
     /// kg·m² about the cg, body axes, eq. 7 tensor (model.md §1.4).
-    pub ixx: f64,
-    pub iyy: f64,
-    pub izz: f64,
-    pub iyz: f64,
+    #[serde(default)]
+    pub ixx: Option<f64>,
+    #[serde(default)]
+    pub iyy: Option<f64>,
+    #[serde(default)]
+    pub izz: Option<f64>,
+    #[serde(default)]
+    pub iyz: Option<f64>,
     /// XOFF: the pivot lies this far aft of the cg, on the underside, m.
     pub pivot_offset: f64,
     /// ZSEP, m, carried unchanged (its meaning is not given by the paper).
     pub zsep: f64,
+    /// The side faces A1..An; none given: computed from the profile
+    /// (model.md §5.5.1).
+    #[serde(default)]
     pub side_faces: Vec<SideFaceSpec>,
     /// Optional meridional polygon [r, z], m, closed implicitly.
     pub profile: Option<Vec<[f64; 2]>>,
@@ -57,12 +69,40 @@ pub struct PetalSpec {
     pub mass_properties: String,
 }
 
+/// The given mass-property fields, in `PetalSpec` order.
+pub const GIVEN_MASS_FIELDS: [&str; 7] =
+    ["mass", "cg_radius", "cg_axial", "ixx", "iyy", "izz", "iyz"];
+
+impl PetalSpec {
+    /// The given mass-property values, in `GIVEN_MASS_FIELDS` order.
+    pub fn given_mass_values(&self) -> [Option<f64>; 7] {
+        [
+            self.mass,
+            self.cg_radius,
+            self.cg_axial,
+            self.ixx,
+            self.iyy,
+            self.izz,
+            self.iyz,
+        ]
+    }
+}
+
 /// Where the mass properties come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MassPropertiesSource {
     /// The spec's mass, cg and inertia.
     Given,
     /// The solid of the profile at the spec's density (model.md §5.4).
+    Computed,
+}
+
+/// Where the side faces come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SideFacesSource {
+    /// The spec's list (the tables' A_i, X_i, Y_i).
+    Given,
+    /// Equal-length axial pieces of the profile (model.md §5.5.1).
     Computed,
 }
 
