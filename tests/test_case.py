@@ -159,7 +159,10 @@ def test_radii_count_must_be_one_more_than_angles():
 
 def test_missing_field():
     errors = rejected(lambda d: d["petal"].pop("mass"))
-    assert errors == {"petal.mass": "missing required field"}
+    assert errors == {
+        "petal.mass": "mass_properties = 'given' needs mass; or set mass_properties = "
+        "'computed' and give the material density"
+    }
 
 
 def test_unknown_field():
@@ -501,11 +504,14 @@ def test_show_states_what_the_preset_supplies():
     assert '# method = "dop853"' in solver and '# controller = "standard"' in solver
 
 
-def test_cylinder_side_faces_do_not_need_a_face_list():
+def test_no_side_faces_are_cut_from_the_profile_by_the_core():
     data = base_data()
     data["petal"]["side_faces"] = []
-    with pytest.raises(CaseError, match="petal.side_faces"):
-        Case.from_dict(data)
+    case = Case.from_dict(data)
+    assert case.petal.side_faces == []
+    geometry = case.petal_geometry()
+    assert geometry["side_faces_source"] == "computed"
+    assert len(geometry["side_faces"]) == 5
     data["models"]["side_faces"] = "cylinder"
     assert Case.from_dict(data).petal.side_faces == []
 
@@ -612,10 +618,15 @@ def test_profile_and_computed_mass_properties():
     for (r, z), (r_ft, z_ft) in zip(core["profile"], expected, strict=True):
         assert (r, z) == pytest.approx((r_ft * FT, z_ft * FT))
     assert core["density"] == 2700.0
-    assert case.with_overrides({"petal.mass_properties": "computed"}).petal.mass_properties == (
-        "computed"
-    )
+    # Setting "computed" removes the given values (they would be refused).
+    computed = case.with_overrides({"petal.mass_properties": "computed"})
+    assert computed.petal.mass_properties == "computed"
+    assert computed.petal.mass is None and computed.petal.ixx is None
     with pytest.raises(CaseError, match="petal.density: mass_properties = 'computed' needs"):
         load_case("hvp_009").with_overrides({"petal.mass_properties": "computed"})
+    data = computed.to_dict()
+    data["petal"]["ixx"] = "1e-5 kg*m**2"
+    with pytest.raises(CaseError, match="petal.ixx: mass_properties = 'computed' computes ixx"):
+        Case.from_dict(data)
     with pytest.raises(CaseError, match=r"petal.profile\[1\]\[0\]: expected a length"):
         load_case("hvp_009").with_overrides({"petal.profile": '[["0 m", "0 m"], ["1 s", "0 m"]]'})

@@ -28,19 +28,16 @@ from pydantic import (
     Field,
     PlainSerializer,
     ValidationError,
+    WithJsonSchema,
     field_validator,
     model_validator,
 )
 
 from sabotsep import _core
 from sabotsep.files import InputFileError, read_text
-from sabotsep.problem import (
-    CaseProblem,
-    QuantityKind,
-    perfect_gas_density,
-    perfect_gas_sound_speed,
-)
+from sabotsep.problem import CaseProblem, QuantityKind
 from sabotsep.units import (
+    KINDS,
     Quantity,
     UnitError,
     display_quantity,
@@ -90,11 +87,19 @@ def _quantity(kind: str, check: str = "any") -> Any:
             raise ValueError(f"expected a non-negative {kind}, got '{display_quantity(q)}'")
         return q
 
+    # In a JSON Schema a quantity is its TOML form: "<number> <unit>".
+    schema = {
+        "type": "string",
+        "pattern": r"^\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\s*\S",
+        "examples": [f"1.0 {KINDS[kind].si}"],
+        "x-quantity": kind if check == "any" else f"{check} {kind}",
+    }
     return Annotated[
         pint.Quantity,
         BeforeValidator(lambda v: parse_quantity(v, kind)),
         AfterValidator(in_range),
         PlainSerializer(format_quantity, return_type=str),
+        WithJsonSchema(schema),
         QuantityKind(kind, check),  # how sabotsep.problem converts and re-checks it
     ]
 
@@ -124,6 +129,30 @@ def _deg(q: pint.Quantity) -> float:
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True, frozen=True)
 
+    def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Any:
+        """A copy; with `update` ({field: value}, values as in a case file or as
+        objects), the copy is validated again like a loaded case, and a bad
+        value raises `CaseError` naming the field (pydantic's own model_copy
+        would not check it)."""
+        if not update:
+            return super().model_copy(deep=deep)
+        fields = type(self).model_fields
+        unknown = [name for name in update if name not in fields]
+        if unknown:
+            known = ", ".join(fields)
+            raise CaseError([(name, f"unknown field (known here: {known})") for name in unknown])
+        data = {name: getattr(self, name) for name in fields if getattr(self, name) is not None}
+        for name in update:  # setting one of an exclusive pair replaces the other
+            for pair in EXCLUSIVE_FIELDS.items():
+                (_, first), (_, second) = pair
+                if name == first and second in fields:
+                    data.pop(second, None)
+        data.update(update)
+        try:
+            return type(self).model_validate(data)
+        except ValidationError as err:
+            raise _case_error(err, "") from None
+
 
 # ---------------------------------------------------------------------- sections
 
@@ -132,33 +161,95 @@ SPEED_OF_SOUND_TOLERANCE = 0.01  # warn above 1 % between given and derived a
 
 
 class Meta(_Section):
-    name: str
-    description: str = ""
-    source: str = ""
+    name: str = Field(description="Case name, used for the output folder and in every printout.")
+    description: str = Field(
+        default="", description="One line shown by `sabotsep cases` (its first line)."
+    )
+    source: str = Field(default="", description="Where the numbers come from (paper, table, deck).")
 
 
 ROD_FIELDS = ("rod_mass", "rod_inertia", "rod_axial_inertia")
 
 
 class Projectile(_Section):
-    velocity: PositiveVelocity
-    rod_radius: PositiveLength
+    velocity: PositiveVelocity = Field(
+        description=(
+            "Launch velocity V of the rod (velocity > 0, e.g. '8530.1 ft/s'); the frame moves "
+            "with it, x = V t."
+        )
+    )
+    rod_radius: PositiveLength = Field(
+        description=(
+            "Rod radius (length > 0): the rod the petals rest on; scoop_radii[0] (R1) must not "
+            "lie inside it."
+        )
+    )
     # The rod as a rigid body, for asymmetric discard (docs/model.md §7.6).
-    rod_mass: PositiveMass | None = None
-    rod_inertia: PositiveInertia | None = None  # transverse, about the rod cg
-    rod_axial_inertia: PositiveInertia | None = None
-    petal_station: Length | None = None  # petals' origin O forward of the rod cg
+    rod_mass: PositiveMass | None = Field(
+        default=None,
+        description=(
+            "Mass of the rod as a rigid body (mass > 0); required for simulation.discard = "
+            "'asymmetric', unused otherwise."
+        ),
+    )
+    rod_inertia: PositiveInertia | None = Field(
+        default=None,
+        description=(
+            "Transverse moment of inertia of the rod about its cg (kg*m**2 kind > 0); asymmetric "
+            "discard only."
+        ),
+    )
+    rod_axial_inertia: PositiveInertia | None = Field(
+        default=None,
+        description="Axial (roll) moment of inertia of the rod (> 0); asymmetric discard only.",
+    )
+    petal_station: Length | None = Field(
+        default=None,
+        description=(
+            "Axial station of the petals' origin O forward of the rod cg (length); asymmetric "
+            "discard only."
+        ),
+    )
 
 
 class Freestream(_Section):
-    pressure: PositivePressure
-    density: PositiveDensity | None = None
-    temperature: PositiveTemperature | None = None
-    gas_constant: PositiveGasConstant = Field(
-        default_factory=lambda: parse_quantity(AIR_GAS_CONSTANT, "specific gas constant")
+    pressure: PositivePressure = Field(
+        description=(
+            "Range static pressure p∞ (pressure > 0, e.g. '380 torr'). With temperature given, a "
+            "change of it re-derives ρ and a; with density given, T = p/(ρR) moves instead "
+            "(warned)."
+        )
     )
-    gamma: float = Field(default=1.4, gt=1.0)
-    speed_of_sound: PositiveVelocity | None = None
+    density: PositiveDensity | None = Field(
+        default=None,
+        description=(
+            "Range air density ρ∞ (density > 0); give exactly one of density or temperature. Held"
+            " fixed when the pressure changes."
+        ),
+    )
+    temperature: PositiveTemperature | None = Field(
+        default=None,
+        description=(
+            "Range air temperature T∞ (temperature > 0); give exactly one of density or "
+            "temperature; ρ = p/(R T) (docs/model.md §8.2)."
+        ),
+    )
+    gas_constant: PositiveGasConstant = Field(
+        default_factory=lambda: parse_quantity(AIR_GAS_CONSTANT, "specific gas constant"),
+        description=(
+            "Specific gas constant R (J/(kg*K) kind > 0); dry air 287.05 J/(kg*K) by default."
+        ),
+    )
+    gamma: float = Field(
+        default=1.4, gt=1.0, description="Ratio of specific heats γ (number > 1), deck line 14."
+    )
+    speed_of_sound: PositiveVelocity | None = Field(
+        default=None,
+        description=(
+            "Speed of sound a∞ (velocity > 0); unset: sqrt(γ p/ρ). A given value is used as given"
+            " (warned when more than 1 % off sqrt(γ p/ρ)) and held when the pressure changes."
+        ),
+    )
 
     @model_validator(mode="after")
     def _one_of_density_temperature(self) -> Freestream:
@@ -187,7 +278,7 @@ class Freestream(_Section):
             return to_si(self.density, "density")
         assert self.temperature is not None
         r_gas = to_si(self.gas_constant, "specific gas constant")
-        return perfect_gas_density(
+        return _core.freestream_density(  # type: ignore[no-any-return]
             self.pressure_si(), r_gas, to_si(self.temperature, "temperature")
         )
 
@@ -196,11 +287,15 @@ class Freestream(_Section):
         if self.temperature is not None:
             return to_si(self.temperature, "temperature")
         r_gas = to_si(self.gas_constant, "specific gas constant")
-        return self.pressure_si() / (self.density_si() * r_gas)
+        return _core.freestream_temperature(  # type: ignore[no-any-return]
+            self.pressure_si(), r_gas, self.density_si()
+        )
 
     def derived_speed_of_sound_si(self) -> float:
         """a = sqrt(γ p / ρ) (perfect gas, §8.3)."""
-        return perfect_gas_sound_speed(self.gamma, self.pressure_si(), self.density_si())
+        return _core.freestream_speed_of_sound(  # type: ignore[no-any-return]
+            self.gamma, self.pressure_si(), self.density_si()
+        )
 
     def speed_of_sound_si(self) -> float:
         if self.speed_of_sound is not None:
@@ -208,40 +303,191 @@ class Freestream(_Section):
         return self.derived_speed_of_sound_si()
 
 
+def warn_held_freestream(freestream: Freestream, changed: Any) -> None:
+    """Warn once when `changed` (dotted field paths) alters the freestream
+    while the case holds what a perfect gas would derive (docs/model.md
+    §8.2–8.3): a pressure change with the density given moves the
+    temperature T = p/(ρR) instead, and with the speed of sound given too,
+    a is not re-derived; a temperature change with the speed of sound given
+    leaves a as given. A pressure change with the temperature given keeps
+    the state consistent (ρ and a derived) and says nothing."""
+    changed = {str(path) for path in changed}
+    held = []
+    pressure = "freestream.pressure" in changed
+    if pressure and freestream.density is not None and "freestream.density" not in changed:
+        held.append(
+            "freestream.density is held, so the temperature T = p/(ρR) changes instead "
+            "(give freestream.temperature to hold T and derive ρ)"
+        )
+    moves_a = held or "freestream.temperature" in changed
+    if (
+        moves_a
+        and freestream.speed_of_sound is not None
+        and ("freestream.speed_of_sound" not in changed)
+    ):
+        held.append("freestream.speed_of_sound is held as given (leave it unset to derive a)")
+    if held:
+        moved = " and ".join(sorted(changed & {"freestream.pressure", "freestream.temperature"}))
+        warnings.warn(f"{moved} changed: {'; '.join(held)}", CaseWarning, stacklevel=3)
+
+
 class SideFace(_Section):
     """One flat side face of a petal: its area and its centroid (axial, radial)."""
 
-    area: PositiveArea
-    axial: Length
-    radial: NonNegativeLength
+    area: PositiveArea = Field(
+        description="Area A_i of one side of the petal (area > 0); its mirror at −φo is implied."
+    )
+    axial: Length = Field(
+        description="X_i: axial position of the face's centroid from O (length; negative aft)."
+    )
+    radial: NonNegativeLength = Field(
+        description="Y_i: radial position of the face's centroid (length ≥ 0)."
+    )
 
 
+# What mass_properties = "given" needs and "computed" refuses (the core's list).
+GIVEN_MASS_FIELDS: tuple[str, ...] = tuple(_core.GIVEN_MASS_FIELDS)
 MAX_SCOOP_SEGMENTS: int = _core.MAX_SCOOP_SEGMENTS  # the core's limit (geometry::petal)
 PETAL_COUNT_TOLERANCE = 1e-6  # π/φo must be this close to an integer
 
 
 class Petal(_Section):
-    count: int | None = None
-    half_angle: Angle | None = None
-    scoop_angles: list[Angle]
-    scoop_radii: list[PositiveLength]
-    base_angle: Angle
-    underside_length: PositiveLength
-    outer_length: PositiveLength
-    mass: PositiveMass
-    cg_radius: PositiveLength
-    cg_axial: Length
-    ixx: PositiveInertia
-    iyy: PositiveInertia
-    izz: PositiveInertia
-    iyz: Inertia
-    pivot_offset: Length
-    zsep: Length
-    spin: AngularVelocity = Field(default_factory=lambda: Quantity(0.0, "rad/s"))
-    side_faces: list[SideFace] = Field(default_factory=list)
-    profile: list[tuple[NonNegativeLength, Length]] | None = None
-    density: PositiveDensity | None = None
-    mass_properties: Literal["given", "computed"] = "given"
+    count: int | None = Field(
+        default=None,
+        description=(
+            "Number of petals n (integer ≥ 2); one of count / half_angle needed, both must agree "
+            "(φo = π/n)."
+        ),
+    )
+    half_angle: Angle | None = Field(
+        default=None,
+        description=(
+            "PHIZ: half-angle φo of one petal (angle in (0, 90] deg); π/φo must be a whole number"
+            " of petals."
+        ),
+    )
+    scoop_angles: list[Angle] = Field(
+        description=(
+            "THETF1..3: angle θf of each front-scoop segment, inner to outer (1 to 3 angles in "
+            "(0, 180) deg; angle of the surface normal from radial, 90 deg a flat face)."
+        )
+    )
+    scoop_radii: list[PositiveLength] = Field(
+        description=(
+            "R1..R(n+1): radius of each scoop segment's inner end and the last one's outer end "
+            "(lengths, strictly increasing, one more than scoop_angles); R1 is the underside, the"
+            " last the outer surface."
+        )
+    )
+    base_angle: Angle = Field(
+        description=(
+            "THETB: angle θb of the base cone (angle in (0, 180) deg, the scoop angles' "
+            "convention)."
+        )
+    )
+    underside_length: PositiveLength = Field(
+        description=(
+            "Length of the petal's underside along the rod, from O aft (length > 0); with "
+            "outer_length and base_angle it must close the profile to 1 %."
+        )
+    )
+    outer_length: PositiveLength = Field(
+        description="Length of the petal's outer surface, aft from the front lip (length > 0)."
+    )
+    mass: PositiveMass | None = Field(
+        default=None,
+        description=(
+            "EM: mass of one petal (mass > 0); required when mass_properties = 'given', refused "
+            "when 'computed'."
+        ),
+    )
+    cg_radius: PositiveLength | None = Field(
+        default=None,
+        description="EBAR: radial position of the petal's cg (length > 0); 'given' only.",
+    )
+    cg_axial: Length | None = Field(
+        default=None,
+        description=(
+            "Axial position of the cg from O, negative aft: −(underside_length − ZBAR) (length); "
+            "'given' only (docs/model.md §5.8)."
+        ),
+    )
+    ixx: PositiveInertia | None = Field(
+        default=None,
+        description=(
+            "Ixx: moment of inertia about the body x axis at the cg (the pitch axis; > 0); "
+            "'given' only."
+        ),
+    )
+    iyy: PositiveInertia | None = Field(
+        default=None,
+        description=(
+            "Iyy: moment of inertia about the body y axis (radial) at the cg (> 0); 'given' only."
+        ),
+    )
+    izz: PositiveInertia | None = Field(
+        default=None,
+        description=(
+            "Izz: moment of inertia about the body z axis (axial) at the cg (> 0); 'given' only."
+        ),
+    )
+    iyz: Inertia | None = Field(
+        default=None,
+        description=(
+            "Iyz: product of inertia ∫ y z dm at the cg (enters the tensor with a minus sign; Iyy"
+            " Izz − Iyz² > 0); 'given' only."
+        ),
+    )
+    pivot_offset: Length = Field(
+        description=(
+            "XOFF (deck): the pivot lies this far aft of the cg on the underside (length). No "
+            "model of the symmetric run reads it; it is carried for the deck round trip and with "
+            "ZSEP marks one axial station (docs/model.md §5.8)."
+        )
+    )
+    zsep: Length = Field(
+        description=(
+            "ZSEP (deck): an axial station measured from the aft end of the underside (length; "
+            "ZSEP ≈ ZBAR − XOFF for the paper's sabots). Carried for the deck round trip; no "
+            "model reads it (docs/model.md §5.8)."
+        )
+    )
+    spin: AngularVelocity = Field(
+        default_factory=lambda: Quantity(0.0, "rad/s"),
+        description=(
+            "SPIN: the whole package's spin about the rod axis at t = 0 (angular velocity; "
+            "docs/model.md §7.3.1)."
+        ),
+    )
+    side_faces: list[SideFace] = Field(
+        default_factory=list,
+        description=(
+            "Side faces A1..An with their centroids (X, Y) (Tables 2–4); none given: five cut "
+            "from the profile by the core (docs/model.md §5.5.1)."
+        ),
+    )
+    profile: list[tuple[NonNegativeLength, Length]] | None = Field(
+        default=None,
+        description=(
+            "The petal's meridional section as [r, z] length pairs about O (≥ 3 points, a simple "
+            "polygon); unset: the simple profile of the scoop, outer surface, base and underside "
+            "(docs/model.md §5.2)."
+        ),
+    )
+    density: PositiveDensity | None = Field(
+        default=None,
+        description=(
+            "Material density (density > 0): required when mass_properties = 'computed'; with "
+            "'given', the given values are compared with the solid at this density."
+        ),
+    )
+    mass_properties: Literal["given", "computed"] = Field(
+        default="given",
+        description=(
+            "'given': mass, cg and inertia as given; 'computed': the core computes them from the "
+            "profile at the density (the given values are then refused)."
+        ),
+    )
 
     @field_validator("count", mode="before")
     @classmethod
@@ -313,6 +559,16 @@ class Petal(_Section):
                 f"got {n_radii}",
             )
         self._check_count()
+        if self.mass_properties == "computed":
+            self._check_computed()
+            return self
+        missing = [name for name in GIVEN_MASS_FIELDS if getattr(self, name) is None]
+        if missing:
+            raise FieldError(
+                (missing[0],),
+                f"mass_properties = 'given' needs {', '.join(missing)}; or set "
+                "mass_properties = 'computed' and give the material density",
+            )
         iyy, izz, iyz = (to_si(q, "moment of inertia") for q in (self.iyy, self.izz, self.iyz))
         if not iyy * izz - iyz**2 > 0:
             raise FieldError(
@@ -321,9 +577,20 @@ class Petal(_Section):
                 f"{iyy * izz - iyz**2:.6g} kg²m⁴, expected > 0",
             )
         self._warn_triangle_inequality()
-        if self.mass_properties == "computed" and self.density is None:
-            raise FieldError(("density",), "mass_properties = 'computed' needs the density")
         return self
+
+    def _check_computed(self) -> None:
+        """Computed mass properties: the density is needed, the given values refused
+        (the core computes them from the profile, docs/model.md §5.7)."""
+        if self.density is None:
+            raise FieldError(("density",), "mass_properties = 'computed' needs the density")
+        given = [name for name in GIVEN_MASS_FIELDS if getattr(self, name) is not None]
+        if given:
+            raise FieldError(
+                (given[0],),
+                f"mass_properties = 'computed' computes {', '.join(given)} from the profile "
+                "and density: remove them, or set mass_properties = 'given'",
+            )
 
     def _check_count(self) -> None:
         if self.half_angle is None:
@@ -346,6 +613,8 @@ class Petal(_Section):
             )
 
     def _warn_triangle_inequality(self) -> None:
+        if self.ixx is None or self.iyy is None or self.izz is None:
+            return
         # Ixx ≤ Iyy + Izz etc. hold for any real body (Iyy + Izz − Ixx = 2∫x² dm);
         # Table 3 violates it by 0.05 %, so this warns instead of rejecting.
         ixx, iyy, izz = (to_si(q, "moment of inertia") for q in (self.ixx, self.iyy, self.izz))
@@ -376,9 +645,24 @@ class Petal(_Section):
 
 
 class Initial(_Section):
-    pitch_rate: AngularVelocity = Field(default_factory=lambda: Quantity(0.0, "rad/s"))
-    release_delay: list[NonNegativeTime] | None = None
-    pitch_rates: list[AngularVelocity] | None = None
+    pitch_rate: AngularVelocity = Field(
+        default_factory=lambda: Quantity(0.0, "rad/s"),
+        description="Initial pitch rate of every petal (angular velocity).",
+    )
+    release_delay: list[NonNegativeTime] | None = Field(
+        default=None,
+        description=(
+            "Asymmetric discard only: the time each petal stays held rigidly to the rod (list of "
+            "times ≥ 0, one per petal)."
+        ),
+    )
+    pitch_rates: list[AngularVelocity] | None = Field(
+        default=None,
+        description=(
+            "Asymmetric discard only: the initial pitch rate of each petal (list of angular "
+            "velocities, one per petal)."
+        ),
+    )
 
 
 # The core's built-in tables (sabotsep.integrate.tableaus()).
@@ -410,18 +694,62 @@ def presets() -> dict[str, dict[str, dict[str, Any]]]:
 
 
 class Solver(_Section):
-    method: str | None = None  # unset: the preset's
-    controller: _choice("solver.controller") | None = None  # unset: the preset's
-    propagate: _choice("solver.propagate") | None = None  # unset: the preset's
-    rtol: float = Field(default=1e-5, gt=0.0)
-    atol: float = Field(default=1e-8, gt=0.0)
-    first_step: PositiveTime = Field(default_factory=lambda: Quantity(5e-5, "s"))
+    method: str | None = Field(
+        default=None,
+        description=(
+            "Runge-Kutta pair: a built-in tableau name or a .json/.toml tableau file; unset: the "
+            "preset's."
+        ),
+    )
+    controller: _choice("solver.controller") | None = Field(
+        default=None,
+        description="Step-size controller ('standard', 'pi' or 'halving'); unset: the preset's.",
+    )
+    propagate: _choice("solver.propagate") | None = Field(
+        default=None,
+        description=(
+            "Which solution of the pair is carried on ('lower' or 'higher'); unset: the preset's."
+        ),
+    )
+    rtol: float = Field(
+        default=1e-5,
+        gt=0.0,
+        description="Relative error tolerance on the scaled states (number > 0).",
+    )
+    atol: float = Field(
+        default=1e-8,
+        gt=0.0,
+        description="Absolute error tolerance on the scaled states (number > 0).",
+    )
+    first_step: PositiveTime = Field(
+        default_factory=lambda: Quantity(5e-5, "s"),
+        description="First step size (time > 0, ≤ max_step); deck line 3.",
+    )
     # None: no cap, the tolerance alone sets the step (model.md §3.8).
-    max_step: PositiveTime | None = None
-    output_interval: PositiveTime = Field(default_factory=lambda: Quantity(1e-5, "s"))
-    end_time: PositiveTime | None = None
-    end_distance: PositiveLength | None = None
-    max_steps: int = Field(default=100_000, ge=1)
+    max_step: PositiveTime | None = Field(
+        default=None,
+        description=(
+            "Largest step (time > 0); unset: no cap, the tolerances alone set the step "
+            "(docs/model.md §3.8)."
+        ),
+    )
+    output_interval: PositiveTime = Field(
+        default_factory=lambda: Quantity(1e-5, "s"),
+        description="Spacing of the output rows (time > 0); deck line 4.",
+    )
+    end_time: PositiveTime | None = Field(
+        default=None,
+        description=(
+            "End of the run (time > 0); give one of end_time / end_distance; default 2.25 ms."
+        ),
+    )
+    end_distance: PositiveLength | None = Field(
+        default=None,
+        description="End of the run by downrange distance (length > 0); t_end = x_end / V.",
+    )
+    max_steps: int = Field(
+        default=100_000, ge=1, description="Step budget (integer ≥ 1): the run fails past it."
+    )
 
     @field_validator("method", mode="after")
     @classmethod
@@ -461,43 +789,154 @@ class Models(_Section):
     """The preset and the choices written over it; the core expands the
     preset at run time, so changing it changes every choice left unset."""
 
-    preset: _choice("models.preset") = "modified"
-    scoop_geometry: _choice("models.scoop_geometry") | None = None
-    detached_scoop: _choice("models.detached_scoop") | None = None
-    newtonian: _choice("models.newtonian") | None = None
-    side_faces: _choice("models.side_faces") | None = None
-    pulse: _choice("models.pulse") | None = None
-    pulse_factor: float | None = Field(default=None, ge=0.0)
-    underside_factor: float | None = Field(default=None, ge=0.0)
-    underside_choking: _choice("models.underside_choking") | None = None
-    attached_corner: _choice("models.attached_corner") | None = None
-    scoop_loading: _choice("models.scoop_loading") | None = None
+    preset: _choice("models.preset") = Field(
+        default="modified",
+        description=(
+            "The paper's two codes ('modified' or 'original'): the core expands it at run time "
+            "into every model and solver choice left unset."
+        ),
+    )
+    scoop_geometry: _choice("models.scoop_geometry") | None = Field(
+        default=None,
+        description=(
+            "Scoop in the interaction region: 'segments' (multi-segment) or 'single_cone' (one "
+            "cone from the first to the last scoop point); unset: the preset's."
+        ),
+    )
+    detached_scoop: _choice("models.detached_scoop") | None = Field(
+        default=None,
+        description=(
+            "Pressure on the scoop once its shock detaches ('linear' or 'parabolic'); unset: the "
+            "preset's."
+        ),
+    )
+    newtonian: _choice("models.newtonian") | None = Field(
+        default=None,
+        description=(
+            "Newtonian flavour in free flight ('modified' or 'straight'); unset: the preset's."
+        ),
+    )
+    side_faces: _choice("models.side_faces") | None = Field(
+        default=None,
+        description=(
+            "Side faces in free flight: 'actual' (the petal's, given or computed) or 'cylinder' "
+            "(a plain cylindrical petal's); unset: the preset's."
+        ),
+    )
+    pulse: _choice("models.pulse") | None = Field(
+        default=None,
+        description="Underside pressure pulse ('zukoski' or 'none'); unset: the preset's.",
+    )
+    pulse_factor: float | None = Field(
+        default=None,
+        ge=0.0,
+        description=(
+            "Multiplies the underside pressure pulse (number ≥ 0); unset: the preset's (1.0)."
+        ),
+    )
+    underside_factor: float | None = Field(
+        default=None,
+        ge=0.0,
+        description="Multiplies the underside pressure (number ≥ 0); unset: the preset's (1.0).",
+    )
+    underside_choking: _choice("models.underside_choking") | None = Field(
+        default=None,
+        description=(
+            "Underside channel choking judgement ('never' or 'exit_narrower', docs/model.md "
+            "§6.3.4); unset: the preset's."
+        ),
+    )
+    attached_corner: _choice("models.attached_corner") | None = Field(
+        default=None,
+        description=(
+            "Corner behind an attached single cone: 'scoop_state' or 'sonic_pitot' (docs/model.md"
+            " §6.4.1); unset: the preset's."
+        ),
+    )
+    scoop_loading: _choice("models.scoop_loading") | None = Field(
+        default=None,
+        description=(
+            "Scoop loading in the interaction region: 'literal' or 'cavity' (docs/model.md "
+            "§6.4.1); unset: the preset's."
+        ),
+    )
     # unset, the attitude form follows the discard (the core's rule)
-    attitude: _choice("models.attitude") | None = None
+    attitude: _choice("models.attitude") | None = Field(
+        default=None,
+        description=(
+            "Attitude form ('planar', 'quaternion' or 'euler313'); unset: planar for symmetric "
+            "discard without spin, quaternion otherwise."
+        ),
+    )
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)
-    interaction: _choice("models.interaction") | None = None
-    pivot: _choice("models.pivot") | None = None
+    interaction: _choice("models.interaction") | None = Field(
+        default=None,
+        description=(
+            "Interaction-region pressures: 'paper' (the code's) or 'analytic' (paper §4's "
+            "constant P0/P2, docs/model.md §10.1); unset: the preset's."
+        ),
+    )
+    pivot: _choice("models.pivot") | None = Field(
+        default=None,
+        description=(
+            "Where the petal rests on the rod ('aft_end', docs/model.md §7.3); unset: the preset's."
+        ),
+    )
     # how the petal is held on the rod (model.md §4.4)
-    contact: _choice("models.contact") | None = None
+    contact: _choice("models.contact") | None = Field(
+        default=None,
+        description=(
+            "How the petal is held on the rod: 'frictionless', 'hinge' or 'springs' "
+            "(docs/model.md §4.4); unset: the preset's."
+        ),
+    )
 
 
 class Simulation(_Section):
-    discard: _choice("simulation.discard") = "symmetric"
+    discard: _choice("simulation.discard") = Field(
+        default="symmetric",
+        description=(
+            "'symmetric' (all petals alike) or 'asymmetric' (each with its own release delay and "
+            "pitch rate, the rod a body)."
+        ),
+    )
 
 
 # -------------------------------------------------------------------------- case
 
 
 class Case(_Section):
-    meta: Meta
-    projectile: Projectile
-    freestream: Freestream
-    petal: Petal
-    initial: Initial = Field(default_factory=Initial)
-    solver: Solver = Field(default_factory=Solver)
-    models: Models = Field(default_factory=Models)
-    simulation: Simulation = Field(default_factory=Simulation)
-    legacy: dict[str, Any] | None = None  # a legacy deck's raw tokens (docs/deck.md)
+    meta: Meta = Field(description="Name, description and source of the case.")
+    projectile: Projectile = Field(
+        description="The rod: launch velocity and radius, and its body data for asymmetric discard."
+    )
+    freestream: Freestream = Field(
+        description="The range air: pressure and density or temperature."
+    )
+    petal: Petal = Field(
+        description="One petal's geometry, mass properties and side faces (all petals alike)."
+    )
+    initial: Initial = Field(
+        default_factory=Initial,
+        description="Initial rates and, for asymmetric discard, per-petal release.",
+    )
+    solver: Solver = Field(
+        default_factory=Solver,
+        description="The integrator and its tolerances, step limits and run length.",
+    )
+    models: Models = Field(
+        default_factory=Models, description="The preset and the model choices written over it."
+    )
+    simulation: Simulation = Field(
+        default_factory=Simulation, description="Symmetric or asymmetric discard."
+    )
+    legacy: dict[str, Any] | None = Field(
+        default=None,
+        description=(
+            "A legacy deck's raw tokens, carried for the deck round trip (docs/deck.md); read by "
+            "no model."
+        ),
+    )
 
     @model_validator(mode="after")
     def _across_sections(self) -> Case:
@@ -537,12 +976,6 @@ class Case(_Section):
                 raise FieldError(
                     ("initial", name), f"expected one value per petal ({n}), got {len(values)}"
                 )
-        side_model = self.models.side_faces or presets()[self.models.preset]["models"]["side_faces"]
-        if side_model == "actual" and not self.petal.side_faces:
-            raise FieldError(
-                ("petal", "side_faces"),
-                "models.side_faces = 'actual' needs at least one side face, got none",
-            )
         return self
 
     # ---- construction
@@ -600,10 +1033,49 @@ class Case(_Section):
         resolves them: {"preset", "models": {...}, "attitude", "method", ...}."""
         return _core.run_choices(self.to_core_json())  # type: ignore[no-any-return]
 
+    def petal_geometry(self) -> dict[str, Any]:
+        """The petal as the core builds it, in SI about O: profile, front
+        outline, surfaces, cg, pivot, and the mass properties and side faces
+        the run uses with their sources ("given" or "computed")."""
+        return self._petal_geometry
+
+    @functools.cached_property
+    def _petal_geometry(self) -> dict[str, Any]:
+        return _core.petal_outline(self.core_dict()["petal"])  # type: ignore[no-any-return]
+
+    def computed_notes(self) -> list[str]:
+        """What the core computes for this petal, one line each, in SI: the
+        mass properties (mass_properties = "computed") and the side faces
+        (none given). Shown by `sabotsep show` and the run printout."""
+        geometry = self.petal_geometry()
+        lines = []
+        mass = geometry["mass_properties"]
+        if mass["source"] == "computed":
+            density = display_quantity(self.petal.density) if self.petal.density else "?"
+            lines.append(f"mass properties computed from the profile at density {density}:")
+            units = {"mass": "kg", "cg_radius": "m", "cg_axial": "m"}
+            lines += [
+                f"  {key} = {mass[key]:.6g} {units.get(key, 'kg*m**2')}"
+                for key in GIVEN_MASS_FIELDS
+            ]
+        if geometry["side_faces_source"] == "computed":
+            lines.append("side faces computed from the profile (none given; docs/model.md §5.5.1):")
+            lines += [
+                f"  A{i + 1}: area {f['area']:.6g} m**2, axial {f['axial']:.6g} m, "
+                f"radial {f['radial']:.6g} m"
+                for i, f in enumerate(geometry["side_faces"])
+            ]
+        return lines
+
     def show_toml(self) -> str:
         """The resolved case as TOML, the values its preset supplies stated
-        as comments under [models] and [solver] (they follow the preset)."""
+        as comments under [models] and [solver] (they follow the preset), and
+        what the core computes for the petal as comments under [petal]."""
         text = self.resolved().to_toml()
+        notes = self.computed_notes()
+        if notes:
+            comment = "\n".join(f"# {line}" for line in notes)
+            text = text.replace("[petal]\n", f"[petal]\n{comment}\n", 1)
         preset = presets()[self.models.preset]
         for section, explicit in (("models", self.models), ("solver", self.solver)):
             supplied = [
@@ -626,7 +1098,9 @@ class Case(_Section):
                 _set_path(data, path, _override_value(value))
             except CaseError as err:
                 raise CaseError(err.errors, self.meta.name) from None
-        return Case.from_dict(data, self.meta.name)
+        case = Case.from_dict(data, self.meta.name)
+        warn_held_freestream(case.freestream, overrides)
+        return case
 
     @functools.cached_property
     def core_problem(self) -> CaseProblem:
@@ -777,7 +1251,9 @@ def _validated(read: Any, origin: str, overrides: Mapping[str, Any]) -> Case:
             _set_path(data, field, _override_value(value))
         except CaseError as err:
             raise CaseError(err.errors, origin) from None
-    return Case.from_dict(data, origin)
+    case = Case.from_dict(data, origin)
+    warn_held_freestream(case.freestream, overrides)
+    return case
 
 
 # -------------------------------------------------------------------- overrides
@@ -832,6 +1308,9 @@ def _set_path(data: dict[str, Any], path: str, value: Any) -> None:
     other = EXCLUSIVE_FIELDS.get(tuple(parts))  # type: ignore[arg-type]
     if other is not None:
         data.get(other[0], {}).pop(other[1], None)
+    if parts == ["petal", "mass_properties"] and value == "computed":
+        for name in GIVEN_MASS_FIELDS:  # computed replaces the given values
+            data.get("petal", {}).pop(name, None)
     model: type[BaseModel] | None = Case
     node: Any = data
     for depth, part in enumerate(parts):

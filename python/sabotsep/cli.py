@@ -60,6 +60,24 @@ def build_parser() -> argparse.ArgumentParser:
 
     show = commands.add_parser("show", help="print the resolved case as TOML")
     case_arguments(show)
+    commands.add_parser(
+        "schema",
+        help="print the case file's JSON Schema (for editors), e.g. sabotsep schema > case.json",
+    )
+    draw = commands.add_parser(
+        "draw",
+        help="draw the petal's section and front view, each dimension labelled by its "
+        "case field, e.g. sabotsep draw hvp_009 -o petal.png",
+    )
+    case_arguments(draw)
+    draw.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("petal.png"),
+        help="image file (default petal.png)",
+    )
+    force_argument(draw)
 
     run = commands.add_parser("run", help="simulate a case and write its outputs")
     case_arguments(run)
@@ -504,6 +522,26 @@ def command_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def command_schema() -> int:
+    import json
+
+    print(json.dumps(Case.model_json_schema(), indent=2, ensure_ascii=False))
+    return EXIT_OK
+
+
+def command_draw(args: argparse.Namespace) -> int:
+    from sabotsep.draw import petal_figure
+    from sabotsep.plotting import save_figure
+
+    case = prepare_case(args).resolved()
+    path: Path = args.output
+    if path.exists() and not args.force:
+        raise UsageError(f"{path} exists: pass --force to replace it")
+    save_figure(petal_figure(case), path)
+    print(f"wrote {path}")
+    return EXIT_OK
+
+
 def command_run(args: argparse.Namespace) -> int:
     case = prepare_case(args).resolved()
     out_dir = _out_dir(args)
@@ -609,6 +647,7 @@ def run_summary(result: SimulationResult, case: Case) -> str:
             f"  {name}: {where}final r = {1e3 * final['r_m']:.4g} mm, "
             f"alpha = {final['alpha_deg']:.4g} deg at x = {final['x_m']:.4g} m"
         )
+    lines += case.computed_notes()
     check = result.summary.get("mass_properties_check")
     if check:
         keys = ("mass", "cg_radius", "cg_axial", "ixx", "iyy", "izz", "iyz", "side_face_area")
@@ -847,6 +886,8 @@ def _warn_once(seen: set[str]) -> Callable[..., None]:
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "cases": lambda args: command_cases(),
     "show": lambda args: command_show(args),
+    "schema": lambda args: command_schema(),
+    "draw": lambda args: command_draw(args),
     "readings": lambda args: command_readings(args),
     "run": lambda args: command_run(args),
     "sweep": lambda args: command_sweep(args),

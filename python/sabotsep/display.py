@@ -52,7 +52,7 @@ def case_rows(case: Case) -> Rows:
         ("freestream", ", ".join(state)),
         (
             "petals",
-            f"{petal.petal_count()} petals, mass {_q(petal.mass)} each, "
+            f"{petal.petal_count()} petals, mass {_petal_mass(case)} each, "
             f"mass properties {petal.mass_properties}",
         ),
         ("discard", case.simulation.discard),
@@ -60,6 +60,12 @@ def case_rows(case: Case) -> Rows:
         ("solver", f"{sol.method or 'preset method'}, to {_q(end) if end is not None else '—'}"),
     ]
     return rows
+
+
+def _petal_mass(case: Case) -> str:
+    if case.petal.mass is not None:
+        return _q(case.petal.mass)
+    return f"{case.petal_geometry()['mass_properties']['mass']:.4g} kg (computed)"
 
 
 def case_repr(case: Case) -> str:

@@ -2,8 +2,8 @@
 
 A resolved case is converted once into its SI inputs (one float, list or
 None per numeric field, keyed by the field's dotted path) and the problem is
-assembled from those with plain arithmetic: the freestream quantities that
-are derived (docs/model.md §8.2–8.4), the run length, the JSON layout of
+assembled from those: the freestream quantities that are derived (by the
+core's perfect-gas relations, docs/model.md §8.2–8.3), the run length, the JSON layout of
 docs/case.md. A study changes a few fields many times: `CaseProblem.patched`
 replaces their SI inputs, re-checks each against the field's own range in
 the case schema, and assembles again, so a derived quantity follows the
@@ -21,19 +21,6 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from sabotsep.case import Case
-
-
-# ------------------------------------------------------------- perfect gas
-
-
-def perfect_gas_density(pressure: float, gas_constant: float, temperature: float) -> float:
-    """ρ = p / (R T) (model.md §8.2)."""
-    return pressure / (gas_constant * temperature)
-
-
-def perfect_gas_sound_speed(gamma: float, pressure: float, density: float) -> float:
-    """a = sqrt(γ p / ρ) (model.md §8.3)."""
-    return math.sqrt(gamma * pressure / density)
 
 
 # ------------------------------------------------------------ field kinds
@@ -151,15 +138,20 @@ def _end_time(si: Mapping[str, Any]) -> float:
 
 
 def _freestream(si: Mapping[str, Any]) -> dict[str, float]:
+    """The freestream state, ρ and a derived by the core's perfect-gas
+    relations where not given (model.md §8.2–8.3), so a changed pressure
+    or temperature carries them along."""
+    from sabotsep import _core
+
     pressure, gamma = si["freestream.pressure"], si["freestream.gamma"]
     density = si["freestream.density"]
     if density is None:
-        density = perfect_gas_density(
+        density = _core.freestream_density(
             pressure, si["freestream.gas_constant"], si["freestream.temperature"]
         )
     sound = si["freestream.speed_of_sound"]
     if sound is None:
-        sound = perfect_gas_sound_speed(gamma, pressure, density)
+        sound = _core.freestream_speed_of_sound(gamma, pressure, density)
     return {"pressure": pressure, "density": density, "gamma": gamma, "speed_of_sound": sound}
 
 

@@ -5,7 +5,7 @@ use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sabotsep_core::geometry::{
-    MassPropertiesSource, PetalGeometry, PetalSpec, SideFaceSpec, SideFacesSource,
+    MassPropertiesSource, PetalGeometry, GIVEN_MASS_FIELDS, PetalSpec, SideFaceSpec, SideFacesSource,
 };
 
 fn field<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
@@ -118,5 +118,6 @@ const FRONT_ARC_POINTS: usize = 49;
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(petal_outline, m)?)?;
+    m.add("GIVEN_MASS_FIELDS", GIVEN_MASS_FIELDS.to_vec())?;
     Ok(())
 }

@@ -18,7 +18,7 @@ from typing import Any
 
 import pint
 
-from sabotsep.case import Case, CaseError, CaseWarning
+from sabotsep.case import Case, CaseError, CaseWarning, warn_held_freestream
 from sabotsep.problem import ProblemPatchError
 from sabotsep.units import Quantity, to_si
 
@@ -135,6 +135,7 @@ class CasePatcher:
                         )
                 except CaseError as err:
                     raise StudyError(f"{path} = {value:g} {self.unit_of(path)}: {err}") from None
+        warn_held_freestream(self.case.freestream, map(canonical, paths))  # once per study
 
     def problem(self, values: Mapping[str, float]) -> dict[str, Any]:
         """The core problem (SI dict) with the fields set to the values."""
