@@ -440,9 +440,9 @@ class Petal(_Section):
     )
     pivot_offset: Length = Field(
         description=(
-            "XOFF (deck): the pivot lies this far aft of the cg on the underside (length). No "
-            "model of the symmetric run reads it; it is carried for the deck round trip and with "
-            "ZSEP marks one axial station (docs/model.md §5.8)."
+            "XOFF (deck): an axial offset aft of the cg (length); cg_axial − pivot_offset must "
+            "lie on the underside. No model reads it: carried for the deck round trip, and "
+            "with ZSEP it marks one axial station (docs/model.md §5.8)."
         )
     )
     zsep: Length = Field(
@@ -906,6 +906,11 @@ class Simulation(_Section):
 
 
 class Case(_Section):
+    """A sabot-separation case (docs/case.md): TOML sections whose dimensional
+    values are "<number> <unit>" strings. `load_case("hvp_009")` or a path
+    loads one; `with_overrides` and `model_copy(update=...)` change it,
+    validated again; `sabotsep schema` prints its JSON Schema."""
+
     meta: Meta = Field(description="Name, description and source of the case.")
     projectile: Projectile = Field(
         description="The rod: launch velocity and radius, and its body data for asymmetric discard."
@@ -1142,6 +1147,19 @@ class Case(_Section):
         from sabotsep.display import case_rows, text_table
 
         print(text_table(repr(self), case_rows(self)))
+
+
+def _describe_fields(model: type[BaseModel]) -> None:
+    """Append each field's description to the section's docstring, so that
+    `help(Petal)` lists what every field is (the descriptions' one home is
+    the field)."""
+    lines = [f"    {name}: {field.description}" for name, field in model.model_fields.items()]
+    model.__doc__ = f"{model.__doc__ or model.__name__}\n\nFields:\n" + "\n".join(lines)
+
+
+for _model in (Meta, Projectile, Freestream, SideFace, Petal, Initial, Solver, Models, Simulation):
+    _describe_fields(_model)
+_describe_fields(Case)
 
 
 # Cases that are the result of `resolved()` (by id, held weakly): resolving
