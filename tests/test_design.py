@@ -306,3 +306,14 @@ def test_model_copy_refuses_a_bad_value_naming_the_field():
         case.model_copy(
             update={"projectile": case.projectile.model_copy(update={"rod_radius": "1 ft"})}
         )
+
+
+def test_a_computed_case_exports_the_computed_mass_properties_to_a_deck():
+    from sabotsep.deck import values_in_deck_units
+
+    slug, slug_ft2 = 14.593902937206364, 1.3558179483314003  # kg, kg m² (exact definitions)
+    values = values_in_deck_units(sector())
+    closed = sector_closed_form()
+    assert values["em"] == pytest.approx(closed["mass"] / slug, rel=1e-12)
+    assert values["ixx"] == pytest.approx(closed["ixx"] / slug_ft2, rel=1e-12)
+    assert values["ebar"] == pytest.approx(closed["cg_radius"] / FT, rel=1e-12)

@@ -18,7 +18,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from sabotsep.case import MAX_SCOOP_SEGMENTS, Case, CaseError, CaseWarning, load_case
+from sabotsep.case import (
+    GIVEN_MASS_FIELDS,
+    MAX_SCOOP_SEGMENTS,
+    Case,
+    CaseError,
+    CaseWarning,
+    load_case,
+)
 from sabotsep.files import check_target, write_text
 from sabotsep.units import KINDS, UnitError, parse_quantity
 
@@ -226,6 +233,8 @@ class Builder:
         if self.question(choice) == "computed":
             q = Question(("petal", "density"), "Material density", "density")
             self.question(q, petal.get("density", "2700 kg/m**3"))
+            for name in GIVEN_MASS_FIELDS:  # computed by the core; given ones are refused
+                petal.pop(name, None)
             return
         for name, text, kind in (
             ("mass", "Petal mass EM", "mass"),

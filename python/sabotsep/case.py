@@ -312,7 +312,7 @@ def warn_held_freestream(freestream: Freestream, changed: Any) -> None:
     leaves a as given. A pressure change with the temperature given keeps
     the state consistent (ρ and a derived) and says nothing."""
     changed = {str(path) for path in changed}
-    held = []
+    held: list[str] = []
     pressure = "freestream.pressure" in changed
     if pressure and freestream.density is not None and "freestream.density" not in changed:
         held.append(

@@ -177,17 +177,26 @@ def case_to_deck_text(case: Case, layout: str | None = None) -> str:
         duration = _in(sol.end_time, SEC)
     else:  # x = V t (model.md §1.2)
         duration = _in(sol.end_distance, FT) / velocity_fps
+
+    def deck_value(key: str, unit: str) -> float:
+        """A mass property as given, or as the core computed it (SI)."""
+        given = getattr(p, key)
+        if given is not None:
+            return _in(given, unit)
+        computed = case.petal_geometry()["mass_properties"][key]
+        return float(computed) / float(_one(unit).to_base_units().magnitude)
+
     underside = _in(p.underside_length, FT)
-    zbar = underside + _in(p.cg_axial, FT)
+    zbar = underside + deck_value("cg_axial", FT)
     values = {
-        "em": _in(p.mass, SLUG),
-        "ixx": _in(p.ixx, INERTIA),
-        "iyy": _in(p.iyy, INERTIA),
-        "izz": _in(p.izz, INERTIA),
-        "iyz": _in(p.iyz, INERTIA),
+        "em": deck_value("mass", SLUG),
+        "ixx": deck_value("ixx", INERTIA),
+        "iyy": deck_value("iyy", INERTIA),
+        "izz": deck_value("izz", INERTIA),
+        "iyz": deck_value("iyz", INERTIA),
         "ermax": sol.rtol,
         "first_step": _in(sol.first_step, SEC),
-        "ebar": _in(p.cg_radius, FT),
+        "ebar": deck_value("cg_radius", FT),
         "spin": _in(p.spin, "rad/s"),
         "end_time": start + duration,
         "output_interval": _in(sol.output_interval, SEC),
