@@ -8,6 +8,7 @@ Each section is a pydantic model; every validation error becomes one
 from __future__ import annotations
 
 import functools
+import inspect
 import math
 import re
 import tomllib
@@ -161,6 +162,8 @@ SPEED_OF_SOUND_TOLERANCE = 0.01  # warn above 1 % between given and derived a
 
 
 class Meta(_Section):
+    """[meta]: what the case is and where its numbers come from."""
+
     name: str = Field(description="Case name, used for the output folder and in every printout.")
     description: str = Field(
         default="", description="One line shown by `sabotsep cases` (its first line)."
@@ -172,6 +175,8 @@ ROD_FIELDS = ("rod_mass", "rod_inertia", "rod_axial_inertia")
 
 
 class Projectile(_Section):
+    """[projectile]: the rod the petals ride on."""
+
     velocity: PositiveVelocity = Field(
         description=(
             "Launch velocity V of the rod (velocity > 0, e.g. '8530.1 ft/s'); the frame moves "
@@ -213,6 +218,8 @@ class Projectile(_Section):
 
 
 class Freestream(_Section):
+    """[freestream]: the range air, a perfect gas at rest (docs/model.md §8.2–8.3)."""
+
     pressure: PositivePressure = Field(
         description=(
             "Range static pressure p∞ (pressure > 0, e.g. '380 torr'). With temperature given, a "
@@ -352,6 +359,8 @@ PETAL_COUNT_TOLERANCE = 1e-6  # π/φo must be this close to an integer
 
 
 class Petal(_Section):
+    """[petal]: one petal (all alike): geometry, mass properties, side faces (docs/model.md §5)."""
+
     count: int | None = Field(
         default=None,
         description=(
@@ -645,6 +654,8 @@ class Petal(_Section):
 
 
 class Initial(_Section):
+    """[initial]: the petals' initial rates and release."""
+
     pitch_rate: AngularVelocity = Field(
         default_factory=lambda: Quantity(0.0, "rad/s"),
         description="Initial pitch rate of every petal (angular velocity).",
@@ -694,6 +705,8 @@ def presets() -> dict[str, dict[str, dict[str, Any]]]:
 
 
 class Solver(_Section):
+    """[solver]: the Runge-Kutta pair, its tolerances and the run length (docs/model.md §3)."""
+
     method: str | None = Field(
         default=None,
         description=(
@@ -893,6 +906,8 @@ class Models(_Section):
 
 
 class Simulation(_Section):
+    """[simulation]: symmetric or asymmetric discard."""
+
     discard: _choice("simulation.discard") = Field(
         default="symmetric",
         description=(
@@ -1153,8 +1168,11 @@ def _describe_fields(model: type[BaseModel]) -> None:
     """Append each field's description to the section's docstring, so that
     `help(Petal)` lists what every field is (the descriptions' one home is
     the field)."""
+    summary = inspect.cleandoc(model.__doc__ or model.__name__)
     lines = [f"    {name}: {field.description}" for name, field in model.model_fields.items()]
-    model.__doc__ = f"{model.__doc__ or model.__name__}\n\nFields:\n" + "\n".join(lines)
+    model.__doc__ = f"{summary}\n\nFields:\n" + "\n".join(lines)
+    # The schema keeps the summary: its fields carry their own descriptions.
+    model.model_config["json_schema_extra"] = {"description": summary}
 
 
 for _model in (Meta, Projectile, Freestream, SideFace, Petal, Initial, Solver, Models, Simulation):
