@@ -5,7 +5,8 @@ use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sabotsep_core::geometry::{
-    MassPropertiesSource, PetalGeometry, GIVEN_MASS_FIELDS, PetalSpec, SideFaceSpec, SideFacesSource,
+    MassPropertiesSource, PetalGeometry, PetalSpec, SideFaceSpec, SideFacesSource,
+    GIVEN_MASS_FIELDS,
 };
 
 fn field<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
