@@ -266,13 +266,7 @@ def test_attitude_follows_the_discard_and_planar_needs_symmetric():
     asymmetric = symmetric.with_overrides({"simulation.discard": "asymmetric"})
     assert "attitude" not in asymmetric.resolved().core_dict()["models"]
     assert asymmetric.resolved().run_choices()["attitude"] == "quaternion"
-
-    def planar_asymmetric(d):
-        d["simulation"]["discard"] = "asymmetric"
-        d["models"]["attitude"] = "planar"
-
-    errors = rejected(planar_asymmetric)
-    assert "asymmetric discard does not" in errors["models.attitude"]
+    # planar with asymmetric discard: refused by the core (tests/test_cli.py)
 
 
 def test_a_spinning_case_defaults_to_the_quaternion_form():

@@ -132,6 +132,18 @@ def test_simulate_raising_is_a_one_line_failure(tmp_path, capsys, fake_simulatio
     )
 
 
+def test_planar_with_asymmetric_discard_exits_2_naming_the_field(tmp_path, capsys):
+    # The rule's one home is the core (Problem::from_spec); the CLI reports it as bad input.
+    args = ["run", "hvp_009", "--out", str(tmp_path / "r")]
+    args += ["--set", "simulation.discard=asymmetric", "--set", "models.attitude=planar"]
+    assert main(args) == EXIT_BAD_INPUT
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith('sabotsep: error: models.attitude = "planar"')
+    assert '"quaternion" or "euler313"' in line and 'discard = "asymmetric"' in line
+    assert "plane of symmetry" in line
+    assert not (tmp_path / "r").exists()
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [

@@ -168,3 +168,35 @@ def test_a_range_the_case_refuses_is_named_before_running():
     with pytest.raises(StudyError, match="scoop_radii"):
         patcher.validate([{"projectile.rod_radius": v} for v in (0.009, 0.0101)])
     patcher.validate([{"projectile.rod_radius": v} for v in (0.009, 0.0098)])
+
+
+def test_a_patched_problems_json_is_the_patched_problem_encoded_whole():
+    # patched_json reuses the encoding of each section a patch leaves equal.
+    import json
+
+    patcher = CasePatcher(load_case("hvp_009"))
+    for values in (
+        {"freestream.pressure": 430.0},
+        {"petal.scoop_angles[1]": 150.0, "projectile.velocity": 8000.0},
+        {"initial.pitch_rate": -3.5, "solver.rtol": 1e-7},
+    ):
+        assert patcher.problem_json(values) == json.dumps(patcher.problem(values))
+    assert json.loads(patcher.problem_json({"freestream.pressure": 430.0})) != json.loads(
+        patcher.base.problem_json()
+    )
+
+
+def test_station_only_batch_columns_are_the_full_batchs_at_the_stations():
+    # Same steps, so the events and counts agree exactly; the stations are read
+    # from the dense output instead of between 10 µs grid rows (core
+    # BatchOptions::stations_only, tested against the grid in batch_runs.rs).
+    from sabotsep import _core
+
+    problem = load_case("hvp_009").resolved().to_core_json()
+    full = _core.simulate_batch([problem], [1.0, 3.0], 1)
+    only = _core.simulate_batch([problem], [1.0, 3.0], 1, stations_only=True)
+    assert set(full) - set(only) == {"min_clearance_m"}
+    for name in ("n_steps", "n_fevals", "free_flight_first_t_s", "end_t_s"):
+        assert np.array_equal(full[name], only[name]), name
+    for name in ("dr_max_m@3m", "alpha_max_deg@1m"):
+        assert only[name][0] == pytest.approx(full[name][0], rel=2e-4)

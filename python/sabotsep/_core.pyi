@@ -108,7 +108,10 @@ class PetalOde:
 
 # --- batch ---
 def simulate_batch(
-    problems: list[str], stations_m: Sequence[float] = ..., threads: int | None = None
+    problems: list[str],
+    stations_m: Sequence[float] = ...,
+    threads: int | None = None,
+    stations_only: bool = False,
 ) -> dict[str, Any]: ...
 
 # --- analytic ---

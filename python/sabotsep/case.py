@@ -37,6 +37,7 @@ from sabotsep.files import InputFileError, read_text
 from sabotsep.problem import (
     CaseProblem,
     QuantityKind,
+    non_finite,
     perfect_gas_density,
     perfect_gas_sound_speed,
 )
@@ -516,12 +517,6 @@ class Case(_Section):
                         ("projectile", name),
                         "required for simulation.discard = 'asymmetric' (the rod is a body)",
                     )
-        if self.simulation.discard == "asymmetric" and self.models.attitude == "planar":
-            raise FieldError(
-                ("models", "attitude"),
-                "'planar' holds a petal in its plane of symmetry, which asymmetric discard "
-                "does not: expected 'quaternion' or 'euler313'",
-            )
         n = self.petal.petal_count()
         for name in ("release_delay", "pitch_rates"):
             values = getattr(self.initial, name)
@@ -550,7 +545,7 @@ class Case(_Section):
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], origin: str = "") -> Case:
         """Validate a parsed TOML document; errors become one CaseError."""
-        bad = _non_finite(data)
+        bad = non_finite(data)
         if bad:
             raise CaseError([(p, f"expected a finite number, got {v!r}") for p, v in bad], origin)
         try:
@@ -643,12 +638,7 @@ class Case(_Section):
         return self.models.model_dump(exclude_none=True)
 
     def to_core_json(self) -> str:
-        bad = _non_finite(self.core_dict())  # e.g. a huge value that overflows in SI units
-        if bad:
-            raise CaseError(
-                [(p, f"is {v!r} in SI units: expected a finite number") for p, v in bad],
-                self.meta.name,
-            )
+        """The problem as the core's JSON (checked for non-finite numbers when built)."""
         return self.core_problem.problem_json()
 
     # ---- notebook display (sabotsep.display)
@@ -673,17 +663,6 @@ class Case(_Section):
 # Cases that are the result of `resolved()` (by id, held weakly): resolving
 # one again gives an equal case, so it is not validated again.
 _RESOLVED: weakref.WeakValueDictionary[int, Case] = weakref.WeakValueDictionary()
-
-
-def _non_finite(data: Any, path: str = "") -> list[tuple[str, float]]:
-    """(path, value) of every inf or nan number in nested dicts and lists."""
-    if isinstance(data, float):
-        return [] if math.isfinite(data) else [(path, data)]
-    if isinstance(data, Mapping):
-        return [bad for k, v in data.items() for bad in _non_finite(v, f"{path}.{k}".lstrip("."))]
-    if isinstance(data, list | tuple):
-        return [bad for i, v in enumerate(data) for bad in _non_finite(v, f"{path}[{i}]")]
-    return []
 
 
 # ---------------------------------------------------------------- loading cases

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from sabotsep import __version__
+from sabotsep import __version__, _core
 from sabotsep.case import Case, CaseError, CaseWarning, list_cases, load_case
 from sabotsep.files import OutputError, OutputFolder, OutputRefused
 from sabotsep.results import SimulationResult
@@ -510,7 +510,7 @@ def command_run(args: argparse.Namespace) -> int:
     output_folder(args, out_dir, "run").check()  # refused before the run, not after
     try:
         result = simulate_function()(case)
-    except CaseError:
+    except (CaseError, _core.ProblemError):  # bad input (the core names the field): exit 2
         raise
     except Exception as err:  # the core's errors carry their own message
         print(f"sabotsep: simulation failed: {err}", file=sys.stderr)

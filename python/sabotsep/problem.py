@@ -225,12 +225,24 @@ def assemble(si: Mapping[str, Any], fixed: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
+def non_finite(data: Any, path: str = "") -> list[tuple[str, float]]:
+    """(path, value) of every inf or nan number in nested dicts and lists."""
+    if isinstance(data, float):
+        return [] if math.isfinite(data) else [(path, data)]
+    if isinstance(data, Mapping):
+        return [bad for k, v in data.items() for bad in non_finite(v, f"{path}.{k}".lstrip("."))]
+    if isinstance(data, list | tuple):
+        return [bad for i, v in enumerate(data) for bad in non_finite(v, f"{path}[{i}]")]
+    return []
+
+
 class ProblemPatchError(ValueError):
     """A changed field the problem cannot take: names the field, the value and why."""
 
 
 class CaseProblem:
-    """A resolved case's SI problem, and that problem with numeric fields changed."""
+    """A resolved case's SI problem, and that problem with numeric fields changed.
+    The problem is checked for non-finite numbers once, here."""
 
     def __init__(self, case: Case) -> None:
         from sabotsep.units import to_si
@@ -258,7 +270,18 @@ class CaseProblem:
             "discard": case.simulation.discard,
         }
         self._problem = assemble(self.si, self.fixed)
+        bad = non_finite(self._problem)  # e.g. a huge value that overflows in SI units
+        if bad:
+            from sabotsep.case import CaseError
+
+            raise CaseError(
+                [(p, f"is {v!r} in SI units: expected a finite number") for p, v in bad],
+                case.meta.name,
+            )
         self._json = json.dumps(self._problem)
+        # each section's JSON, reused by `patched_json` where a patch leaves it equal
+        self._keys_json = {key: f"{json.dumps(key)}: " for key in self._problem}
+        self._section_json = {key: json.dumps(value) for key, value in self._problem.items()}
 
     def problem(self) -> dict[str, Any]:
         """The problem (a fresh copy)."""
@@ -270,6 +293,18 @@ class CaseProblem:
     def patchable(self, field: str) -> bool:
         """True for a numeric field (a quantity or a plain float) of the case."""
         return field in self.checks and field != "petal.count" and field != "solver.max_steps"
+
+    def patched_json(self, changes: Mapping[tuple[str, int | None], float]) -> str:
+        """`patched` as the core's JSON. A study changes a few fields, so most
+        sections come out equal to the case's own and keep their encoding."""
+        problem = self.patched(changes)
+        base = self._problem
+        parts = (
+            self._keys_json[key]
+            + (self._section_json[key] if value == base[key] else json.dumps(value))
+            for key, value in problem.items()
+        )
+        return "{" + ", ".join(parts) + "}"
 
     def patched(self, changes: Mapping[tuple[str, int | None], float]) -> dict[str, Any]:
         """The problem with fields (path, list index or None) set to SI values,

@@ -28,6 +28,13 @@ pub struct BatchOptions {
     pub stations_m: Vec<f64>,
     /// Worker threads; `None` uses rayon's global pool.
     pub threads: Option<usize>,
+    /// Output each run only at the stations' times and its end, not on the
+    /// grid: the station values, events and final states are those of the
+    /// full run (the same steps), read from the steps' dense output at the
+    /// station instead of between grid rows; `min_clearance_m` is NaN. The
+    /// output table a run builds (loads at every row) is most of a
+    /// symmetric run's cost.
+    pub stations_only: bool,
 }
 
 fn check(options: &BatchOptions) -> Result<(), BatchError> {
@@ -72,7 +79,7 @@ pub fn run_specs(
 ) -> Result<Vec<RunSummary>, BatchError> {
     run_pool(specs, options, |s| {
         guarded(&options.stations_m, || match Problem::from_spec(s) {
-            Ok(p) => run_problem(&p, &options.stations_m),
+            Ok(p) => run_with(p, options),
             Err(e) => RunSummary::failed(e.to_string(), &options.stations_m),
         })
     })
@@ -85,7 +92,7 @@ pub fn run_json(
 ) -> Result<Vec<RunSummary>, BatchError> {
     run_pool(problems, options, |text| {
         guarded(&options.stations_m, || match Problem::from_json(text) {
-            Ok(p) => run_problem(&p, &options.stations_m),
+            Ok(p) => run_with(p, options),
             Err(e) => RunSummary::failed(e.to_string(), &options.stations_m),
         })
     })
@@ -101,6 +108,22 @@ fn guarded(stations: &[f64], f: impl FnOnce() -> RunSummary) -> RunSummary {
             .unwrap_or_else(|| "unknown".into());
         RunSummary::failed(format!("internal error (panic): {why}"), stations)
     })
+}
+
+/// One run of a batch, with the outputs the options ask for.
+fn run_with(mut problem: Problem, options: &BatchOptions) -> RunSummary {
+    if options.stations_only {
+        problem.output_at = Some(station_times(&options.stations_m, problem.flow.velocity));
+    }
+    run_problem(&problem, &options.stations_m)
+}
+
+/// t = x / V of each station (x = V t, model.md §1.2), increasing.
+fn station_times(stations_m: &[f64], velocity: f64) -> Vec<f64> {
+    let mut times: Vec<f64> = stations_m.iter().map(|x| x / velocity).collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
 }
 
 /// Simulate one problem and summarise it (model.md §7.5.1).

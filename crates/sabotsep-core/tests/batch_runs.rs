@@ -28,6 +28,7 @@ fn batch_is_independent_of_thread_count_and_matches_single_runs() {
     let opts = |threads| BatchOptions {
         stations_m: vec![1.0, 3.0, 100.0],
         threads: Some(threads),
+        ..BatchOptions::default()
     };
     let one = batch::run_json(&problems, &opts(1)).unwrap();
     let two = batch::run_json(&problems, &opts(2)).unwrap();
@@ -90,7 +91,7 @@ fn bad_batch_options_are_named() {
         &[],
         &BatchOptions {
             stations_m: vec![f64::NAN],
-            threads: None,
+            ..BatchOptions::default()
         },
     )
     .unwrap_err();
@@ -100,6 +101,7 @@ fn bad_batch_options_are_named() {
         &BatchOptions {
             stations_m: vec![],
             threads: Some(0),
+            ..BatchOptions::default()
         },
     )
     .unwrap_err();
@@ -119,6 +121,7 @@ fn asymmetric_batch_summary_is_the_single_runs() {
     let opts = BatchOptions {
         stations_m: vec![2.0],
         threads: Some(2),
+        ..BatchOptions::default()
     };
     let s = &batch::run_json(std::slice::from_ref(&text), &opts).unwrap()[0];
     assert_eq!(s.error, None);
@@ -137,5 +140,67 @@ fn asymmetric_batch_summary_is_the_single_runs() {
         let name = format!("free_flight:{}", petal.body);
         let event = s.events.iter().find(|e| e.name == name).unwrap();
         assert_eq!(petal.free_flight_t_s, event.t_s, "{name}");
+    }
+}
+
+/// Station-only outputs: the same steps as the full run, so the events,
+/// counts and final states are bitwise the full run's; the station values
+/// come from the steps' dense output at the station, which the full run's
+/// linear interpolation between its 10 µs grid rows approaches to second
+/// order in the grid spacing. Symmetric and asymmetric discard.
+#[test]
+fn station_only_runs_report_the_full_runs_stations_without_the_grid() {
+    let mut asymmetric: serde_json::Value =
+        serde_json::from_str(include_str!("batch_data/hvp_009_asymmetric.json")).unwrap();
+    asymmetric["solver"]["end_time"] = 2.25e-3.into();
+    let problems = vec![with_pressure(50662.5), asymmetric.to_string()];
+    let stations = vec![3.0, 1.0, 2.5, 100.0];
+    let opts = |stations_only| BatchOptions {
+        stations_m: stations.clone(),
+        threads: Some(2),
+        stations_only,
+    };
+    const GRID_S: f64 = 1e-5; // the problems' output_interval
+    let v = sim::Problem::from_json(&problems[0]).unwrap().flow.velocity;
+    let full = batch::run_json(&problems, &opts(false)).unwrap();
+    let only = batch::run_json(&problems, &opts(true)).unwrap();
+    for (f, o) in full.iter().zip(&only) {
+        assert_eq!(f.error, None);
+        assert_eq!(o.error, None);
+        assert_eq!(
+            (f.n_steps, f.n_rejected, f.n_fevals),
+            (o.n_steps, o.n_rejected, o.n_fevals)
+        );
+        assert!(format!("{:?}", f.events) == format!("{:?}", o.events));
+        assert!(format!("{:?}", f.petals) == format!("{:?}", o.petals));
+        assert!(format!("{:?}", f.finals) == format!("{:?}", o.finals));
+        assert!(format!("{:?}", f.rod) == format!("{:?}", o.rod));
+        assert!(o.min_clearance_m.is_nan(), "the clearance reads the grid");
+        for (a, b) in f.stations.iter().zip(&o.stations) {
+            if a.x_m == 100.0 {
+                // beyond the run: unreported either way
+                assert!(a.dr_max_m.is_nan() && b.dr_max_m.is_nan());
+                continue;
+            }
+            let pairs = [
+                (a.dr_min_m, b.dr_min_m),
+                (a.dr_max_m, b.dr_max_m),
+                (a.alpha_min_deg, b.alpha_min_deg),
+                (a.alpha_max_deg, b.alpha_max_deg),
+            ];
+            // Linear interpolation of f ∝ t² over Δt errs by at most
+            // Δt² f'' / 8 = f Δt² / (4 t²); twice that bounds these runs'
+            // growth, plus the dense output's own error.
+            let t = a.x_m / v;
+            let tol = 2.0 * GRID_S * GRID_S / (4.0 * t * t) + 1e-6;
+            for (grid, dense) in pairs {
+                assert!(dense.is_finite() && dense != 0.0);
+                assert!(
+                    (grid - dense).abs() <= tol * dense.abs(),
+                    "x = {} m: grid {grid}, dense {dense}",
+                    a.x_m
+                );
+            }
+        }
     }
 }

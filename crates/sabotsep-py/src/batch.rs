@@ -30,11 +30,13 @@ fn station_name(quantity: &str, x: f64) -> String {
     format!("{quantity}@{x}m")
 }
 
-/// The summaries as columns: one entry per run, in input order.
+/// The summaries as columns: one entry per run, in input order (without
+/// the least clearance, which station-only runs do not compute).
 fn to_columns<'py>(
     py: Python<'py>,
     runs: &[RunSummary],
     stations: &[f64],
+    stations_only: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item(
@@ -92,7 +94,9 @@ fn to_columns<'py>(
         "rod_jump_angle_rad",
         column(py, runs, |r| r.rod.jump_angle_rad),
     )?;
-    d.set_item("min_clearance_m", column(py, runs, |r| r.min_clearance_m))?;
+    if !stations_only {
+        d.set_item("min_clearance_m", column(py, runs, |r| r.min_clearance_m))?;
+    }
     d.set_item("n_steps", column(py, runs, |r| r.n_steps as f64))?;
     d.set_item("n_rejected", column(py, runs, |r| r.n_rejected as f64))?;
     d.set_item("n_fevals", column(py, runs, |r| r.n_fevals as f64))?;
@@ -101,23 +105,26 @@ fn to_columns<'py>(
 
 /// Run many problems (the case layer's JSON) over a thread pool, each
 /// independent; a failed run carries its error. The GIL is released for the
-/// whole batch.
+/// whole batch. `stations_only`: each run outputs only at the stations and
+/// its end, not on the grid (core `BatchOptions::stations_only`).
 #[pyfunction]
-#[pyo3(signature = (problems, stations_m = Vec::new(), threads = None))]
+#[pyo3(signature = (problems, stations_m = Vec::new(), threads = None, stations_only = false))]
 fn simulate_batch<'py>(
     py: Python<'py>,
     problems: Vec<String>,
     stations_m: Vec<f64>,
     threads: Option<usize>,
+    stations_only: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let options = BatchOptions {
         stations_m: stations_m.clone(),
         threads,
+        stations_only,
     };
     let runs = py
         .detach(move || batch::run_json(&problems, &options))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    to_columns(py, &runs, &stations_m)
+    to_columns(py, &runs, &stations_m, stations_only)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

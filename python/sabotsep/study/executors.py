@@ -18,7 +18,7 @@ from concurrent.futures import (
 from typing import Any
 
 Chunk = tuple[int, list[str]]
-Columns = dict[str, list[Any]]
+Columns = dict[str, Any]  # name -> the core's array (or list, for "error"), one entry per run
 OnDone = Callable[[int, Columns], None]
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
@@ -32,8 +32,9 @@ def run_chunk(problems: list[str], stations_m: list[float], threads: int | None)
     """Run one chunk in the core's batch; module level so workers can import it."""
     from sabotsep import _core
 
-    raw = _core.simulate_batch(problems, list(stations_m), threads)
-    return {name: list(values) for name, values in raw.items()}
+    # The core's arrays as they are: they pickle for the process and Dask
+    # workers, and the chunk's table takes them without a conversion.
+    return dict(_core.simulate_batch(problems, list(stations_m), threads))
 
 
 class ThreadExecutor:

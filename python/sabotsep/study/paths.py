@@ -10,7 +10,6 @@ mapping of `sabotsep.problem`.
 
 from __future__ import annotations
 
-import json
 import re
 import warnings
 from collections.abc import Mapping
@@ -19,7 +18,7 @@ from typing import Any
 import pint
 
 from sabotsep.case import Case, CaseError, CaseWarning
-from sabotsep.problem import ProblemPatchError
+from sabotsep.problem import CaseProblem, ProblemPatchError
 from sabotsep.units import Quantity, to_si
 
 # The issue's spelling of the scoop lists, accepted as well.
@@ -74,6 +73,7 @@ class CasePatcher:
         self._units: dict[str, str] = {}
         # (scale, offset) from a value in `unit_of(path)` to SI, per field
         self._to_si: dict[str, tuple[float, float]] = {}
+        self._plans: dict[str, tuple[tuple[str, int | None], bool]] = {}
 
     def unit_of(self, path: str) -> str:
         path = canonical(path)
@@ -136,27 +136,51 @@ class CasePatcher:
                 except CaseError as err:
                     raise StudyError(f"{path} = {value:g} {self.unit_of(path)}: {err}") from None
 
+    def _plan(self, path: str) -> tuple[tuple[str, int | None], bool]:
+        """(field, list index) of a study path, and whether it is patched;
+        worked out once per path (a study asks for every run)."""
+        plan = self._plans.get(path)
+        if plan is None:
+            plan = self._plans[path] = (split_index(canonical(path)), self.is_patched(path))
+        return plan
+
+    def _split(
+        self, values: Mapping[str, float]
+    ) -> tuple[CaseProblem, dict[tuple[str, int | None], float]]:
+        """The problem to patch (the case's own, or one with the non-numeric
+        fields overridden) and the SI changes to patch into it."""
+        changes, slow = {}, {}
+        for path, value in values.items():
+            where, patched = self._plan(path)
+            if patched:
+                changes[where] = self.si_value(path, value)
+            else:
+                slow[path] = value
+        if not slow:
+            return self.base, changes
+        overrides = {canonical(p): _as_text(self.quantity(p, v)) for p, v in slow.items()}
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", CaseWarning)
+                return self.case.with_overrides(overrides).core_problem, changes
+        except CaseError as err:
+            raise StudyError(str(err)) from None
+
     def problem(self, values: Mapping[str, float]) -> dict[str, Any]:
         """The core problem (SI dict) with the fields set to the values."""
-        patched = {p: v for p, v in values.items() if self.is_patched(p)}
-        slow = {p: v for p, v in values.items() if not self.is_patched(p)}
-        base = self.base
-        if slow:
-            overrides = {canonical(p): _as_text(self.quantity(p, v)) for p, v in slow.items()}
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", CaseWarning)
-                    base = self.case.with_overrides(overrides).core_problem
-            except CaseError as err:
-                raise StudyError(str(err)) from None
-        changes = {split_index(canonical(p)): self.si_value(p, v) for p, v in patched.items()}
+        base, changes = self._split(values)
         try:
             return base.patched(changes)
         except ProblemPatchError as err:
             raise StudyError(str(err)) from None
 
     def problem_json(self, values: Mapping[str, float]) -> str:
-        return json.dumps(self.problem(values))
+        """`problem` as the core's JSON."""
+        base, changes = self._split(values)
+        try:
+            return base.patched_json(changes)
+        except ProblemPatchError as err:
+            raise StudyError(str(err)) from None
 
 
 def _as_text(value: Any) -> Any:

@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
-use super::symmetric::{free_scales, output_times};
+use super::symmetric::{free_scales, outputs_after};
 use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
@@ -793,7 +793,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
     while t < p.end_time {
         let mut sys = AsymmetricSystem::new(p, modes.clone())?;
         let mut opts = p.options.clone();
-        opts.t_eval = Some(output_times(t, p.end_time, p.output_interval));
+        opts.t_eval = Some(outputs_after(p, t));
         opts.atol = integrate::Atol::PerComponent(scale.iter().map(|s| s * p.atol).collect());
         let (sol, failure) =
             match integrate::solve(&mut sys, &p.tableau, (t, p.end_time), &y, &opts) {

@@ -79,6 +79,9 @@ pub struct Problem {
     /// Dimensionless absolute tolerance, applied to scaled states.
     pub atol: f64,
     pub output_interval: f64,
+    /// Output only at these times (increasing) and at the end, instead of
+    /// the grid: a station-only batch run (batch.rs, model.md §12).
+    pub output_at: Option<Vec<f64>>,
     pub end_time: f64,
     pub initial_pitch_rate: f64,
     pub discard: Discard,
@@ -148,6 +151,7 @@ impl Problem {
             options: solver.options,
             atol: spec.solver.atol,
             output_interval: solver.output_interval,
+            output_at: None,
             end_time: solver.end_time,
             initial_pitch_rate: spec.initial.pitch_rate,
             discard: choices.discard,
@@ -290,7 +294,8 @@ fn attitude_of(choices: &RunChoices) -> Result<AttitudeForm, SimError> {
         return Err(bad(
             "models.attitude",
             "\"planar\"",
-            "\"quaternion\" or \"euler313\" for simulation.discard = \"asymmetric\"",
+            "\"quaternion\" or \"euler313\" for simulation.discard = \"asymmetric\" \
+             (planar holds each petal in its plane of symmetry, which asymmetric discard does not)",
         ));
     }
     Ok(form)

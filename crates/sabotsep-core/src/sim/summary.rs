@@ -130,7 +130,8 @@ pub struct RunSummary {
     pub finals: Vec<FinalState>,
     pub rod: RodSummary,
     /// Least gap between a petal's underside and the rod surface while the
-    /// petal is off the rod, m.
+    /// petal is off the rod, over the output grid, m (NaN for station-only
+    /// outputs, which have no grid).
     pub min_clearance_m: f64,
     pub stations: Vec<StationSummary>,
     pub n_steps: usize,
@@ -226,7 +227,11 @@ pub fn summarise(problem: &Problem, tr: &Trajectory, stations: &[f64]) -> RunSum
         end_t_s: t.iter().copied().fold(f64::NAN, f64::max),
         finals: finals(tr),
         rod: rod_disturbance(tr, &rod, velocity),
-        min_clearance_m: min_clearance(problem, tr, &petals),
+        // It reads the output grid: not defined for station-only outputs.
+        min_clearance_m: match problem.output_at {
+            None => min_clearance(problem, tr, &petals),
+            Some(_) => f64::NAN,
+        },
         stations: station_rows,
         n_steps: tr.n_steps,
         n_rejected: tr.n_rejected,

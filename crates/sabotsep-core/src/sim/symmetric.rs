@@ -354,9 +354,23 @@ pub(super) fn output_times(t0: f64, t1: f64, dt: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The run's output times after t0: the grid, or only the times the problem
+/// asks for (`Problem::output_at`) and the end (both discard modes).
+pub(super) fn outputs_after(p: &Problem, t0: f64) -> Vec<f64> {
+    match &p.output_at {
+        None => output_times(t0, p.end_time, p.output_interval),
+        Some(times) => times
+            .iter()
+            .copied()
+            .filter(|&t| t > t0 && t < p.end_time)
+            .chain([p.end_time])
+            .collect(),
+    }
+}
+
 fn options(p: &Problem, t0: f64, scale: &[f64]) -> Options {
     let mut o = p.options.clone();
-    o.t_eval = Some(output_times(t0, p.end_time, p.output_interval));
+    o.t_eval = Some(outputs_after(p, t0));
     o.atol = integrate::Atol::PerComponent(scale.iter().map(|s| s * p.atol).collect());
     o
 }
