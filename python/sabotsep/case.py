@@ -42,12 +42,11 @@ from sabotsep.problem import (
     perfect_gas_sound_speed,
 )
 from sabotsep.units import (
-    Quantity,
     UnitError,
+    Value,
     display_quantity,
     format_quantity,
     parse_quantity,
-    pint,
     to_si,
 )
 
@@ -81,9 +80,10 @@ class FieldError(ValueError):
 
 
 def _quantity(kind: str, check: str = "any") -> Any:
-    """An annotated pint quantity of `kind`; check is 'any', 'positive' or 'nonnegative'."""
+    """An annotated quantity of `kind` (a `units.Value`); check is 'any',
+    'positive' or 'nonnegative'."""
 
-    def in_range(q: pint.Quantity) -> pint.Quantity:
+    def in_range(q: Value) -> Value:
         si = to_si(q, kind)
         if check == "positive" and not si > 0:
             raise ValueError(f"expected a positive {kind}, got '{display_quantity(q)}'")
@@ -92,7 +92,7 @@ def _quantity(kind: str, check: str = "any") -> Any:
         return q
 
     return Annotated[
-        pint.Quantity,
+        Value,
         BeforeValidator(lambda v: parse_quantity(v, kind)),
         AfterValidator(in_range),
         PlainSerializer(format_quantity, return_type=str),
@@ -118,12 +118,16 @@ PositiveInertia = _quantity("moment of inertia", "positive")
 PositiveGasConstant = _quantity("specific gas constant", "positive")
 
 
-def _deg(q: pint.Quantity) -> float:
+def _deg(q: Value) -> float:
     return math.degrees(to_si(q, "angle"))
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True, frozen=True)
+    # defer_build: a schema is built when a model first validates, so the
+    # sections are built once, inside the case's schema, not each on its own.
+    model_config = ConfigDict(
+        extra="forbid", arbitrary_types_allowed=True, frozen=True, defer_build=True
+    )
 
 
 # ---------------------------------------------------------------------- sections
@@ -238,7 +242,7 @@ class Petal(_Section):
     iyz: Inertia
     pivot_offset: Length
     zsep: Length
-    spin: AngularVelocity = Field(default_factory=lambda: Quantity(0.0, "rad/s"))
+    spin: AngularVelocity = Field(default_factory=lambda: Value(0.0, "rad/s"))
     side_faces: list[SideFace] = Field(default_factory=list)
     profile: list[tuple[NonNegativeLength, Length]] | None = None
     density: PositiveDensity | None = None
@@ -253,7 +257,7 @@ class Petal(_Section):
 
     @field_validator("scoop_angles", mode="after")
     @classmethod
-    def _scoop_angles(cls, angles: list[pint.Quantity]) -> list[pint.Quantity]:
+    def _scoop_angles(cls, angles: list[Value]) -> list[Value]:
         if not 1 <= len(angles) <= MAX_SCOOP_SEGMENTS:
             raise ValueError(
                 f"expected 1 to {MAX_SCOOP_SEGMENTS} scoop segments, got {len(angles)}"
@@ -269,7 +273,7 @@ class Petal(_Section):
 
     @field_validator("scoop_radii", mode="after")
     @classmethod
-    def _radii_increase(cls, radii: list[pint.Quantity]) -> list[pint.Quantity]:
+    def _radii_increase(cls, radii: list[Value]) -> list[Value]:
         for i in range(1, len(radii)):
             if not to_si(radii[i], "length") > to_si(radii[i - 1], "length"):
                 raise FieldError(
@@ -281,7 +285,7 @@ class Petal(_Section):
 
     @field_validator("half_angle", mode="after")
     @classmethod
-    def _half_angle(cls, angle: pint.Quantity | None) -> pint.Quantity | None:
+    def _half_angle(cls, angle: Value | None) -> Value | None:
         if angle is not None and not 0.0 < _deg(angle) <= 90.0:
             raise ValueError(
                 f"expected a petal half-angle in (0, 90] deg, got '{display_quantity(angle)}'"
@@ -290,7 +294,7 @@ class Petal(_Section):
 
     @field_validator("base_angle", mode="after")
     @classmethod
-    def _base_angle(cls, angle: pint.Quantity) -> pint.Quantity:
+    def _base_angle(cls, angle: Value) -> Value:
         if not 0.0 < _deg(angle) < 180.0:
             raise ValueError(
                 f"expected a base angle between 0 and 180 deg, got '{display_quantity(angle)}'"
@@ -377,7 +381,7 @@ class Petal(_Section):
 
 
 class Initial(_Section):
-    pitch_rate: AngularVelocity = Field(default_factory=lambda: Quantity(0.0, "rad/s"))
+    pitch_rate: AngularVelocity = Field(default_factory=lambda: Value(0.0, "rad/s"))
     release_delay: list[NonNegativeTime] | None = None
     pitch_rates: list[AngularVelocity] | None = None
 
@@ -416,10 +420,10 @@ class Solver(_Section):
     propagate: _choice("solver.propagate") | None = None  # unset: the preset's
     rtol: float = Field(default=1e-5, gt=0.0)
     atol: float = Field(default=1e-8, gt=0.0)
-    first_step: PositiveTime = Field(default_factory=lambda: Quantity(5e-5, "s"))
+    first_step: PositiveTime = Field(default_factory=lambda: Value(5e-5, "s"))
     # None: no cap, the tolerance alone sets the step (model.md §3.8).
     max_step: PositiveTime | None = None
-    output_interval: PositiveTime = Field(default_factory=lambda: Quantity(1e-5, "s"))
+    output_interval: PositiveTime = Field(default_factory=lambda: Value(1e-5, "s"))
     end_time: PositiveTime | None = None
     end_distance: PositiveLength | None = None
     max_steps: int = Field(default=100_000, ge=1)
@@ -584,7 +588,7 @@ class Case(_Section):
         data = self.to_dict()
         petal = data["petal"]
         petal.setdefault("count", self.petal.petal_count())
-        half_angle = Quantity(math.degrees(self.petal.half_angle_si()), "deg")
+        half_angle = Value(math.degrees(self.petal.half_angle_si()), "deg")
         petal.setdefault("half_angle", format_quantity(half_angle))
         out = Case.from_dict(data, self.meta.name)
         _RESOLVED[id(out)] = out

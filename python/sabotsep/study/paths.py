@@ -15,11 +15,9 @@ import warnings
 from collections.abc import Mapping
 from typing import Any
 
-import pint
-
 from sabotsep.case import Case, CaseError, CaseWarning
 from sabotsep.problem import CaseProblem, ProblemPatchError
-from sabotsep.units import Quantity, to_si
+from sabotsep.units import Value, to_si, unit_symbol
 
 # The issue's spelling of the scoop lists, accepted as well.
 ALIASES = {"petal.scoop.angles": "petal.scoop_angles", "petal.scoop.radii": "petal.scoop_radii"}
@@ -45,7 +43,7 @@ def split_index(path: str) -> tuple[str, int | None]:
 
 
 def case_value(case: Case, path: str) -> Any:
-    """The value of a field of the case (a pint quantity or a plain value)."""
+    """The value of a field of the case (a `units.Value` or a plain value)."""
     node: Any = case
     for part in re.findall(r"[A-Za-z_][A-Za-z0-9_]*|\[\d+\]", path):
         try:
@@ -79,8 +77,8 @@ class CasePatcher:
         path = canonical(path)
         if path not in self._units:
             value = case_value(self.case, path)
-            if isinstance(value, pint.Quantity):
-                self._units[path] = f"{value.units:~}" if str(value.units) else ""
+            if isinstance(value, Value):
+                self._units[path] = unit_symbol(value)
             elif isinstance(value, int | float) and not isinstance(value, bool):
                 self._units[path] = ""
             else:
@@ -90,11 +88,11 @@ class CasePatcher:
     def nominal(self, path: str) -> float:
         """The case's value of the field, in `unit_of(path)`."""
         value = case_value(self.case, canonical(path))
-        return float(value.magnitude) if isinstance(value, pint.Quantity) else float(value)
+        return value.magnitude if isinstance(value, Value) else float(value)
 
     def quantity(self, path: str, value: float) -> Any:
         unit = self.unit_of(path)
-        return Quantity(value, unit) if unit else value
+        return Value(value, unit) if unit else value
 
     def is_patched(self, path: str) -> bool:
         """True when the field is patched into the SI problem (a numeric field),
@@ -113,8 +111,8 @@ class CasePatcher:
                 self._to_si[path] = (1.0, 0.0)
             else:
                 kind = getattr(check, "kind", None)
-                zero = to_si(Quantity(0.0, unit), kind) if kind else 0.0
-                one = to_si(Quantity(1.0, unit), kind) if kind else 1.0
+                zero = to_si(Value(0.0, unit), kind) if kind else 0.0
+                one = to_si(Value(1.0, unit), kind) if kind else 1.0
                 self._to_si[path] = (one - zero, zero)
         scale, offset = self._to_si[path]
         return offset + scale * float(value)
@@ -184,4 +182,4 @@ class CasePatcher:
 
 
 def _as_text(value: Any) -> Any:
-    return f"{value.magnitude!r} {value.units:~}" if isinstance(value, pint.Quantity) else value
+    return f"{value.magnitude!r} {value.unit}" if isinstance(value, Value) else value
