@@ -79,9 +79,9 @@ class FieldError(ValueError):
 # ----------------------------------------------------------------- quantity types
 
 
-def _quantity(kind: str, check: str = "any") -> Any:
-    """An annotated quantity of `kind` (a `units.Value`); check is 'any',
-    'positive' or 'nonnegative'."""
+def _quantity(kind: str, check: str = "any") -> tuple[Any, ...]:
+    """The annotations of a quantity field of `kind` (a `units.Value`):
+    parsing, range, serialisation; check is 'any', 'positive' or 'nonnegative'."""
 
     def in_range(q: Value) -> Value:
         si = to_si(q, kind)
@@ -91,31 +91,30 @@ def _quantity(kind: str, check: str = "any") -> Any:
             raise ValueError(f"expected a non-negative {kind}, got '{display_quantity(q)}'")
         return q
 
-    return Annotated[
-        Value,
+    return (
         BeforeValidator(lambda v: parse_quantity(v, kind)),
         AfterValidator(in_range),
         PlainSerializer(format_quantity, return_type=str),
         QuantityKind(kind, check),  # how sabotsep.problem converts and re-checks it
-    ]
+    )
 
 
-Length = _quantity("length")
-PositiveLength = _quantity("length", "positive")
-NonNegativeLength = _quantity("length", "nonnegative")
-PositiveArea = _quantity("area", "positive")
-PositiveTime = _quantity("time", "positive")
-NonNegativeTime = _quantity("time", "nonnegative")
-PositiveMass = _quantity("mass", "positive")
-PositiveVelocity = _quantity("velocity", "positive")
-PositivePressure = _quantity("pressure", "positive")
-PositiveDensity = _quantity("density", "positive")
-PositiveTemperature = _quantity("temperature", "positive")
-Angle = _quantity("angle")
-AngularVelocity = _quantity("angular velocity")
-Inertia = _quantity("moment of inertia")
-PositiveInertia = _quantity("moment of inertia", "positive")
-PositiveGasConstant = _quantity("specific gas constant", "positive")
+Length = Annotated[Value, *_quantity("length")]
+PositiveLength = Annotated[Value, *_quantity("length", "positive")]
+NonNegativeLength = Annotated[Value, *_quantity("length", "nonnegative")]
+PositiveArea = Annotated[Value, *_quantity("area", "positive")]
+PositiveTime = Annotated[Value, *_quantity("time", "positive")]
+NonNegativeTime = Annotated[Value, *_quantity("time", "nonnegative")]
+PositiveMass = Annotated[Value, *_quantity("mass", "positive")]
+PositiveVelocity = Annotated[Value, *_quantity("velocity", "positive")]
+PositivePressure = Annotated[Value, *_quantity("pressure", "positive")]
+PositiveDensity = Annotated[Value, *_quantity("density", "positive")]
+PositiveTemperature = Annotated[Value, *_quantity("temperature", "positive")]
+Angle = Annotated[Value, *_quantity("angle")]
+AngularVelocity = Annotated[Value, *_quantity("angular velocity")]
+Inertia = Annotated[Value, *_quantity("moment of inertia")]
+PositiveInertia = Annotated[Value, *_quantity("moment of inertia", "positive")]
+PositiveGasConstant = Annotated[Value, *_quantity("specific gas constant", "positive")]
 
 
 def _deg(q: Value) -> float:
@@ -396,8 +395,9 @@ DEFAULT_END_TIME = "2.25 ms"  # Table 1 deck line 4 (inferred)
 MODEL_CHOICES: dict[str, list[str]] = _core.model_choices()
 
 
-def _choice(field: str) -> Any:
-    """A name from the core's list for `field` (e.g. "models.newtonian")."""
+def _choice(field: str) -> AfterValidator:
+    """A check that a name is in the core's list for `field` (e.g.
+    "models.newtonian"): `Annotated[str, _choice(field)]`."""
     names = MODEL_CHOICES[field]
 
     def known(value: str) -> str:
@@ -406,18 +406,18 @@ def _choice(field: str) -> Any:
             raise ValueError(f"expected one of {expected}, got {value!r}")
         return value
 
-    return Annotated[str, AfterValidator(known)]
+    return AfterValidator(known)
 
 
 def presets() -> dict[str, dict[str, dict[str, Any]]]:
     """The core's presets: each a complete model set and its integrator."""
-    return _core.presets()  # type: ignore[no-any-return]
+    return _core.presets()
 
 
 class Solver(_Section):
     method: str | None = None  # unset: the preset's
-    controller: _choice("solver.controller") | None = None  # unset: the preset's
-    propagate: _choice("solver.propagate") | None = None  # unset: the preset's
+    controller: Annotated[str, _choice("solver.controller")] | None = None  # unset: the preset's
+    propagate: Annotated[str, _choice("solver.propagate")] | None = None  # unset: the preset's
     rtol: float = Field(default=1e-5, gt=0.0)
     atol: float = Field(default=1e-8, gt=0.0)
     first_step: PositiveTime = Field(default_factory=lambda: Value(5e-5, "s"))
@@ -431,8 +431,10 @@ class Solver(_Section):
     @field_validator("method", mode="after")
     @classmethod
     def _known_method(cls, method: str | None) -> str | None:
-        user_file = method is not None and method.endswith((".json", ".toml"))
-        if method is not None and method not in TABLEAU_NAMES and not user_file:
+        if method is None:
+            return None
+        user_file = method.endswith((".json", ".toml"))
+        if method not in TABLEAU_NAMES and not user_file:
             raise ValueError(
                 f"expected a tableau name ({', '.join(TABLEAU_NAMES)}) or a .json/.toml tableau "
                 f"file, got {method!r}"
@@ -466,28 +468,28 @@ class Models(_Section):
     """The preset and the choices written over it; the core expands the
     preset at run time, so changing it changes every choice left unset."""
 
-    preset: _choice("models.preset") = "modified"
-    scoop_geometry: _choice("models.scoop_geometry") | None = None
-    detached_scoop: _choice("models.detached_scoop") | None = None
-    newtonian: _choice("models.newtonian") | None = None
-    side_faces: _choice("models.side_faces") | None = None
-    pulse: _choice("models.pulse") | None = None
+    preset: Annotated[str, _choice("models.preset")] = "modified"
+    scoop_geometry: Annotated[str, _choice("models.scoop_geometry")] | None = None
+    detached_scoop: Annotated[str, _choice("models.detached_scoop")] | None = None
+    newtonian: Annotated[str, _choice("models.newtonian")] | None = None
+    side_faces: Annotated[str, _choice("models.side_faces")] | None = None
+    pulse: Annotated[str, _choice("models.pulse")] | None = None
     pulse_factor: float | None = Field(default=None, ge=0.0)
     underside_factor: float | None = Field(default=None, ge=0.0)
-    underside_choking: _choice("models.underside_choking") | None = None
-    attached_corner: _choice("models.attached_corner") | None = None
-    scoop_loading: _choice("models.scoop_loading") | None = None
+    underside_choking: Annotated[str, _choice("models.underside_choking")] | None = None
+    attached_corner: Annotated[str, _choice("models.attached_corner")] | None = None
+    scoop_loading: Annotated[str, _choice("models.scoop_loading")] | None = None
     # unset, the attitude form follows the discard (the core's rule)
-    attitude: _choice("models.attitude") | None = None
+    attitude: Annotated[str, _choice("models.attitude")] | None = None
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)
-    interaction: _choice("models.interaction") | None = None
-    pivot: _choice("models.pivot") | None = None
+    interaction: Annotated[str, _choice("models.interaction")] | None = None
+    pivot: Annotated[str, _choice("models.pivot")] | None = None
     # how the petal is held on the rod (model.md §4.4)
-    contact: _choice("models.contact") | None = None
+    contact: Annotated[str, _choice("models.contact")] | None = None
 
 
 class Simulation(_Section):
-    discard: _choice("simulation.discard") = "symmetric"
+    discard: Annotated[str, _choice("simulation.discard")] = "symmetric"
 
 
 # -------------------------------------------------------------------------- case
@@ -597,7 +599,7 @@ class Case(_Section):
     def run_choices(self) -> dict[str, Any]:
         """Every model and solver choice this case runs with, as the core
         resolves them: {"preset", "models": {...}, "attitude", "method", ...}."""
-        return _core.run_choices(self.to_core_json())  # type: ignore[no-any-return]
+        return _core.run_choices(self.to_core_json())
 
     def show_toml(self) -> str:
         """The resolved case as TOML, the values its preset supplies stated
@@ -711,7 +713,7 @@ def load_case(name_or_path: str | Path, overrides: Mapping[str, Any] | None = No
             stat = path.stat()
         except OSError as err:
             raise CaseError([("", f"cannot read {text_name!r}: {err.strerror}")]) from None
-        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        key: tuple[Any, ...] = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
         source: tuple[Any, str] = (lambda: _read_text(path, text_name), path.name)
     else:
         entry = _builtin_dir() / f"{text_name}.toml"

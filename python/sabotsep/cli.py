@@ -34,15 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"sabotsep {__version__}")
     verbosity_arguments(parser)
-    commands = parser.add_subparsers(dest="command")
-    add_parser = commands.add_parser
-
-    def add_command(name: str, **kwargs: Any) -> argparse.ArgumentParser:
-        sub = add_parser(name, **kwargs)
-        verbosity_arguments(sub)
-        return sub
-
-    commands.add_parser = add_command  # every subcommand takes -q / -v
+    commands = Subcommands(parser.add_subparsers(dest="command"))
 
     commands.add_parser("cases", help="list the built-in cases")
 
@@ -92,6 +84,18 @@ def build_parser() -> argparse.ArgumentParser:
     examples.add_argument("--out", type=Path, default=Path("examples"), help="default examples")
     force_argument(examples)
     return parser
+
+
+class Subcommands:
+    """The subcommands' parsers: each one takes -q / -v."""
+
+    def __init__(self, action: Any) -> None:
+        self.action = action
+
+    def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        sub: argparse.ArgumentParser = self.action.add_parser(name, **kwargs)
+        verbosity_arguments(sub)
+        return sub
 
 
 def verbosity_arguments(sub: argparse.ArgumentParser) -> None:
@@ -537,7 +541,8 @@ def command_deck(args: argparse.Namespace) -> int:
         if args.deck_action == "import":
             source = example_path(str(args.deck), "decks")
             case = deck.import_deck(source, args.output, args.layout, args.side_faces, args.name)
-            print(f"case {case.meta.name} ({case.legacy['layout']} deck) written to {args.output}")
+            layout = (case.legacy or {}).get("layout")  # an imported case keeps its deck's
+            print(f"case {case.meta.name} ({layout} deck) written to {args.output}")
         else:
             deck.export_deck(args.case, args.output, args.layout)
             print(f"deck written to {args.output}")

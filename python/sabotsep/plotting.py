@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
 
 if TYPE_CHECKING:
     from sabotsep.results import SimulationResult
@@ -159,18 +160,34 @@ def save_figure(figure: Figure, path: str | Path, dpi: int = DPI) -> Path:
     return write_whole(figure, path, dpi=dpi)
 
 
+Scale = Callable[[ArrayLike], np.ndarray]
+
+
+def _scaling(factor: float) -> tuple[Scale, Scale]:
+    """A secondary axis's (forward, inverse) functions for a unit `factor`
+    times the primary's."""
+
+    def forward(values: ArrayLike) -> np.ndarray:
+        return np.asarray(values, dtype=float) / factor
+
+    def inverse(values: ArrayLike) -> np.ndarray:
+        return np.asarray(values, dtype=float) * factor
+
+    return forward, inverse
+
+
 def add_feet_axis(axes: Axes) -> None:
     """Downrange distance in feet on top of a metre axis."""
-    axes.secondary_xaxis(
-        "top", functions=(lambda m: m / M_PER_FOOT, lambda ft: ft * M_PER_FOOT)
-    ).set_xlabel("downrange distance (ft)")
+    axes.secondary_xaxis("top", functions=_scaling(M_PER_FOOT)).set_xlabel(
+        "downrange distance (ft)"
+    )
 
 
 def add_inch_axis(axes: Axes) -> None:
     """Radial displacement in inches on the right of a millimetre axis."""
-    axes.secondary_yaxis(
-        "right", functions=(lambda mm: mm / MM_PER_INCH, lambda inch: inch * MM_PER_INCH)
-    ).set_ylabel("radial displacement (in)")
+    axes.secondary_yaxis("right", functions=_scaling(MM_PER_INCH)).set_ylabel(
+        "radial displacement (in)"
+    )
 
 
 def displacement_axes(

@@ -68,8 +68,12 @@ class NumberBounds:
     le: float | None = None
 
     def refuse(self, value: float) -> str | None:
-        bounds = (("gt", "greater than", float.__gt__), ("ge", "at least", float.__ge__))
-        bounds += (("lt", "less than", float.__lt__), ("le", "at most", float.__le__))
+        bounds = (
+            ("gt", "greater than", float.__gt__),
+            ("ge", "at least", float.__ge__),
+            ("lt", "less than", float.__lt__),
+            ("le", "at most", float.__le__),
+        )
         if not math.isfinite(value):
             return f"expected a finite number, got {value!r}"
         for name, words, holds in bounds:

@@ -53,5 +53,5 @@ def simulate(
         # Relative differences, given against computed from the geometry.
         data["summary"]["mass_properties_check"] = check
     result = SimulationResult.from_core(data)
-    result.case = resolved  # type: ignore[attr-defined]
+    result.case = resolved
     return result

@@ -28,6 +28,8 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     import pint
+    from pint import Quantity as PintQuantity
+    from pint.facets.plain import PlainUnit
 
 
 def _import_pint() -> Any:
@@ -213,16 +215,16 @@ class Value:
         self._pint: Any = None
 
     @property
-    def pint(self) -> pint.Quantity:
+    def pint(self) -> PintQuantity:
         if self._pint is None:
             self._pint = registry().Quantity(self.magnitude, _units(self.unit))
         return self._pint
 
     @property
-    def units(self) -> pint.Unit:
+    def units(self) -> PlainUnit:
         return self.pint.units
 
-    def to(self, unit: Any) -> pint.Quantity:
+    def to(self, unit: Any) -> PintQuantity:
         return self.pint.to(unit)
 
     def m_as(self, unit: Any) -> float:
@@ -349,7 +351,7 @@ def _units(text: str) -> pint.Unit:
     return _PARSED[text]
 
 
-def _si_factor(units: pint.Unit, kind: str) -> float | None:
+def _si_factor(units: PlainUnit, kind: str) -> float | None:
     """The factor taking a value in `units` to the SI unit of `kind`, or
     None for a unit with an offset (°C, °F), which pint converts itself."""
     quantity = registry().Quantity

@@ -9,6 +9,7 @@ the figure; the `*_png` writers save them.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -29,7 +30,7 @@ DPI = 110
 SIZE = (7.0, 4.6)
 
 # Figure 9: six overlapping curves, told apart by style as well as colour.
-SCHEME_STYLES = {
+SCHEME_STYLES: dict[str, dict[str, Any]] = {
     "old_rkf56": {"color": "black", "linestyle": "-", "linewidth": 3.0, "alpha": 0.35},
     "new_rkf23": {"color": "tab:blue", "linestyle": "--"},
     "new_rkf56": {"color": "tab:orange", "linestyle": "-."},
@@ -37,7 +38,7 @@ SCHEME_STYLES = {
     "new_rkf78": {"color": "tab:red", "linestyle": (0, (5, 2, 1, 2))},
     "new_rkf89": {"color": "tab:purple", "linestyle": (0, (1, 3))},
 }
-MODEL_STYLES = {
+MODEL_STYLES: dict[str, dict[str, Any]] = {
     "modified code": {"color": "tab:blue", "linestyle": "-"},
     "original code": {"color": "tab:red", "linestyle": "--"},
     "analytical model": {"color": "tab:green", "linestyle": "-."},

@@ -86,10 +86,10 @@ def readings_of(default: Mapping[str, str]) -> list[Reading]:
     out: list[Reading] = []
     seen: set[tuple[tuple[str, str], ...]] = set()
     for choice in sets:
-        key = tuple(sorted(choice.items()))
-        if key in seen:
+        signature = tuple(sorted(choice.items()))
+        if signature in seen:
             continue
-        seen.add(key)
+        seen.add(signature)
         name = "default" if not choice else ", ".join(f"{k}={v}" for k, v in choice.items())
         out.append(Reading(name, tuple((k, choice[k]) for k in OPEN_CHOICES if k in choice)))
     return out

@@ -61,6 +61,8 @@ class Perturbation:
             return out
         if d in ("uniform", "triangular"):
             half, above = p.get("half_width"), p.get("above")
+            low: float | None
+            high: float | None
             if above is not None:  # [nominal, nominal + above]
                 low, high = nominal, nominal + above
             else:

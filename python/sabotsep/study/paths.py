@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from sabotsep.case import Case, CaseError, CaseWarning
@@ -117,7 +117,7 @@ class CasePatcher:
         scale, offset = self._to_si[path]
         return offset + scale * float(value)
 
-    def validate(self, rows: list[Mapping[str, float]]) -> None:
+    def validate(self, rows: Sequence[Mapping[str, float]]) -> None:
         """Put each varied field's least and greatest value through the case's
         whole validation once (each run re-checks only its fields' ranges);
         cross-field limits between two varied fields are the core's checks."""

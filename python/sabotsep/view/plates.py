@@ -199,7 +199,7 @@ def plate_picture(crossings: list[Crossing], distance_m: float, ax: Axes | None 
         is_rod = c.body == "rod"
         colour = ROD_COLOUR if is_rod else regime_colour(c.regime)
         polys = PolyCollection(
-            1e3 * c.footprint, facecolors=colour, edgecolors=colour, linewidths=0.3
+            list(1e3 * c.footprint), facecolors=colour, edgecolors=colour, linewidths=0.3
         )
         axes.add_collection(polys)
         y, z = 1e3 * c.y_m, 1e3 * c.z_m

@@ -98,7 +98,8 @@ def triangulate_polygon(vertices: np.ndarray) -> np.ndarray:
             triangles.append((a, b, c))
             del index[n]
             break
-    triangles.append(tuple(index))
+    a, b, c = index  # the last three vertices are the last triangle
+    triangles.append((a, b, c))
     return np.asarray(triangles, dtype=int)
 
 
