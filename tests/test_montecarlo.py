@@ -17,6 +17,7 @@ from sabotsep.study.executors import ProcessExecutor, ThreadExecutor
 from sabotsep.study.montecarlo import load_perturbations, monte_carlo_case, sample_rows
 from sabotsep.study.run import Study, StudyInterrupted, run_study
 from sabotsep.study.stats import describe, sensitivity
+from sabotsep.study.store import ChunkStore
 
 pytestmark = pytest.mark.filterwarnings("ignore::sabotsep.case.CaseWarning")
 
@@ -154,6 +155,9 @@ def test_serial_threads_processes_identical_and_resume_loses_nothing(tmp_path):
         run_study(_symmetric_study(11, 3), out, resume=True)
     resumed = run_study(_symmetric_study(12, 3), out, ThreadExecutor(2), resume=True)
     pd.testing.assert_frame_equal(serial, resumed)
+    # the table returned (this process's chunks kept in memory) is the one on disk
+    stored = ChunkStore(tmp_path / "serial", _symmetric_study(12, 3).definition(), resume=True)
+    pd.testing.assert_frame_equal(serial, stored.assemble())
 
 
 def test_montecarlo_command_writes_samples_statistics_and_plot(tmp_path):

@@ -46,16 +46,32 @@ class ThreadExecutor:
         self.threads = threads
 
     def run(self, chunks: Iterable[Chunk], stations_m: list[float], on_done: OnDone) -> None:
-        # The next chunk's problems are built while the core runs this one
-        # (it releases the GIL): building them is a fifth of a symmetric
-        # run's cost, which would otherwise be added to it.
+        # A pipeline, so that the core's pool waits for no Python work (the
+        # core releases the GIL): one thread builds the next chunk's
+        # problems, one runs the core on a chunk and queues the next, and
+        # this one stores the chunk before (its table and file, a tenth of a
+        # symmetric run's cost).
         it = iter(chunks)
-        with ThreadPoolExecutor(max_workers=1) as ahead:
+        ahead = ThreadPoolExecutor(max_workers=1)
+        core = ThreadPoolExecutor(max_workers=1)  # one chunk at a time, in order
+        try:
             upcoming = ahead.submit(next, it, None)
-            while (chunk := upcoming.result()) is not None:
-                upcoming = ahead.submit(next, it, None)
-                cid, problems = chunk
-                on_done(cid, run_chunk(problems, stations_m, self.threads))
+            running: tuple[int, Future] | None = None
+            while True:
+                chunk = upcoming.result()
+                queued = None
+                if chunk is not None:
+                    upcoming = ahead.submit(next, it, None)
+                    cid, problems = chunk
+                    queued = (cid, core.submit(run_chunk, problems, stations_m, self.threads))
+                if running is not None:
+                    on_done(running[0], running[1].result())
+                if queued is None:
+                    return
+                running = queued
+        finally:  # stopped early (an error, Ctrl-C): the queued chunks are dropped
+            ahead.shutdown(wait=True, cancel_futures=True)
+            core.shutdown(wait=True, cancel_futures=True)
 
     def close(self) -> None:
         pass

@@ -40,6 +40,8 @@ class ChunkStore:
             self.chunks.mkdir(parents=True, exist_ok=True)
             write_text(manifest, json.dumps(canon, indent=1))
         self.chunks.mkdir(parents=True, exist_ok=True)
+        # the chunks written by this process, kept so the table need not be read back
+        self._written: dict[int, pd.DataFrame] = {}
 
     def _path(self, cid: int) -> Path:
         return self.chunks / f"chunk-{cid:06d}.parquet"
@@ -50,8 +52,13 @@ class ChunkStore:
     def write(self, cid: int, frame: pd.DataFrame) -> None:
         with replacing(self._path(cid)) as tmp:
             frame.to_parquet(tmp, index=False)
+        self._written[cid] = frame
+
+    def _chunk(self, cid: int) -> pd.DataFrame:
+        written = self._written.get(cid)
+        return written if written is not None else pd.read_parquet(self._path(cid))
 
     def assemble(self) -> pd.DataFrame:
-        parts = [pd.read_parquet(self._path(c)) for c in sorted(self.done())]
+        parts = [self._chunk(c) for c in sorted(self.done())]
         frame = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
         return frame.sort_values("run").reset_index(drop=True) if "run" in frame else frame
