@@ -385,8 +385,13 @@ class Initial(_Section):
     pitch_rates: list[AngularVelocity] | None = None
 
 
-# The core's built-in tables (sabotsep.integrate.tableaus()).
-TABLEAU_NAMES = tuple(t.key for t in _core.builtin_tableaus())
+@functools.cache
+def tableau_names() -> tuple[str, ...]:
+    """The core's built-in tables (sabotsep.integrate.tableaus()), loaded
+    when a case names a method (loading checks every table's order conditions)."""
+    return tuple(t.key for t in _core.builtin_tableaus())
+
+
 DEFAULT_END_TIME = "2.25 ms"  # Table 1 deck line 4 (inferred)
 
 
@@ -434,9 +439,9 @@ class Solver(_Section):
         if method is None:
             return None
         user_file = method.endswith((".json", ".toml"))
-        if method not in TABLEAU_NAMES and not user_file:
+        if method not in tableau_names() and not user_file:
             raise ValueError(
-                f"expected a tableau name ({', '.join(TABLEAU_NAMES)}) or a .json/.toml tableau "
+                f"expected a tableau name ({', '.join(tableau_names())}) or a .json/.toml tableau "
                 f"file, got {method!r}"
             )
         if user_file:  # refused here, as bad input, rather than when the run starts
