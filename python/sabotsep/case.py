@@ -122,11 +122,7 @@ def _deg(q: Value) -> float:
 
 
 class _Section(BaseModel):
-    # defer_build: a schema is built when a model first validates, so the
-    # sections are built once, inside the case's schema, not each on its own.
-    model_config = ConfigDict(
-        extra="forbid", arbitrary_types_allowed=True, frozen=True, defer_build=True
-    )
+    model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True, frozen=True)
 
 
 # ---------------------------------------------------------------------- sections

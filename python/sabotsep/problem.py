@@ -300,7 +300,8 @@ class CaseProblem:
 
     def patched_json(self, changes: Mapping[tuple[str, int | None], float]) -> str:
         """`patched` as the core's JSON. A study changes a few fields, so most
-        sections come out equal to the case's own and keep their encoding."""
+        sections come out equal (==) to the case's own and keep their encoding
+        (so a zero patched in as -0.0 where the case has 0.0 is sent as 0.0)."""
         problem = self.patched(changes)
         base = self._problem
         parts = (
