@@ -85,6 +85,19 @@ def solve_ivp(
 # --- sim ---
 class ProblemError(ValueError): ...
 
+class InvalidFieldError(ProblemError):
+    field: str
+    value: str | None
+    expected: str
+
+class ProblemJsonError(ProblemError): ...
+class PetalGeometryError(ProblemError): ...
+class FlowModelError(ProblemError): ...
+
+def model_choices() -> dict[str, list[str]]: ...
+def presets() -> dict[str, dict[str, dict[str, Any]]]: ...
+def run_choices(problem_json: str) -> dict[str, Any]: ...
+
 MAX_SCOOP_SEGMENTS: int
 GIVEN_MASS_FIELDS: list[str]
 
@@ -109,7 +122,10 @@ class PetalOde:
 
 # --- batch ---
 def simulate_batch(
-    problems: list[str], stations_m: Sequence[float] = ..., threads: int | None = None
+    problems: list[str],
+    stations_m: Sequence[float] = ...,
+    threads: int | None = None,
+    stations_only: bool = False,
 ) -> dict[str, Any]: ...
 
 # --- analytic ---

@@ -36,15 +36,14 @@ from pydantic import (
 
 from sabotsep import _core
 from sabotsep.files import InputFileError, read_text
-from sabotsep.problem import CaseProblem, QuantityKind
+from sabotsep.problem import CaseProblem, QuantityKind, non_finite
 from sabotsep.units import (
     KINDS,
-    Quantity,
     UnitError,
+    Value,
     display_quantity,
     format_quantity,
     parse_quantity,
-    pint,
     to_si,
 )
 
@@ -77,10 +76,11 @@ class FieldError(ValueError):
 # ----------------------------------------------------------------- quantity types
 
 
-def _quantity(kind: str, check: str = "any") -> Any:
-    """An annotated pint quantity of `kind`; check is 'any', 'positive' or 'nonnegative'."""
+def _quantity(kind: str, check: str = "any") -> tuple[Any, ...]:
+    """The annotations of a quantity field of `kind` (a `units.Value`):
+    parsing, range, serialisation, schema; check is 'any', 'positive' or 'nonnegative'."""
 
-    def in_range(q: pint.Quantity) -> pint.Quantity:
+    def in_range(q: Value) -> Value:
         si = to_si(q, kind)
         if check == "positive" and not si > 0:
             raise ValueError(f"expected a positive {kind}, got '{display_quantity(q)}'")
@@ -95,35 +95,34 @@ def _quantity(kind: str, check: str = "any") -> Any:
         "examples": [f"1.0 {KINDS[kind].si}"],
         "x-quantity": kind if check == "any" else f"{check} {kind}",
     }
-    return Annotated[
-        pint.Quantity,
+    return (
         BeforeValidator(lambda v: parse_quantity(v, kind)),
         AfterValidator(in_range),
         PlainSerializer(format_quantity, return_type=str),
         WithJsonSchema(schema),
         QuantityKind(kind, check),  # how sabotsep.problem converts and re-checks it
-    ]
+    )
 
 
-Length = _quantity("length")
-PositiveLength = _quantity("length", "positive")
-NonNegativeLength = _quantity("length", "nonnegative")
-PositiveArea = _quantity("area", "positive")
-PositiveTime = _quantity("time", "positive")
-NonNegativeTime = _quantity("time", "nonnegative")
-PositiveMass = _quantity("mass", "positive")
-PositiveVelocity = _quantity("velocity", "positive")
-PositivePressure = _quantity("pressure", "positive")
-PositiveDensity = _quantity("density", "positive")
-PositiveTemperature = _quantity("temperature", "positive")
-Angle = _quantity("angle")
-AngularVelocity = _quantity("angular velocity")
-Inertia = _quantity("moment of inertia")
-PositiveInertia = _quantity("moment of inertia", "positive")
-PositiveGasConstant = _quantity("specific gas constant", "positive")
+Length = Annotated[Value, *_quantity("length")]
+PositiveLength = Annotated[Value, *_quantity("length", "positive")]
+NonNegativeLength = Annotated[Value, *_quantity("length", "nonnegative")]
+PositiveArea = Annotated[Value, *_quantity("area", "positive")]
+PositiveTime = Annotated[Value, *_quantity("time", "positive")]
+NonNegativeTime = Annotated[Value, *_quantity("time", "nonnegative")]
+PositiveMass = Annotated[Value, *_quantity("mass", "positive")]
+PositiveVelocity = Annotated[Value, *_quantity("velocity", "positive")]
+PositivePressure = Annotated[Value, *_quantity("pressure", "positive")]
+PositiveDensity = Annotated[Value, *_quantity("density", "positive")]
+PositiveTemperature = Annotated[Value, *_quantity("temperature", "positive")]
+Angle = Annotated[Value, *_quantity("angle")]
+AngularVelocity = Annotated[Value, *_quantity("angular velocity")]
+Inertia = Annotated[Value, *_quantity("moment of inertia")]
+PositiveInertia = Annotated[Value, *_quantity("moment of inertia", "positive")]
+PositiveGasConstant = Annotated[Value, *_quantity("specific gas constant", "positive")]
 
 
-def _deg(q: pint.Quantity) -> float:
+def _deg(q: Value) -> float:
     return math.degrees(to_si(q, "angle"))
 
 
@@ -462,7 +461,7 @@ class Petal(_Section):
         )
     )
     spin: AngularVelocity = Field(
-        default_factory=lambda: Quantity(0.0, "rad/s"),
+        default_factory=lambda: Value(0.0, "rad/s"),
         description=(
             "SPIN: the whole package's spin about the rod axis at t = 0 (angular velocity; "
             "docs/model.md §7.3.1)."
@@ -507,7 +506,7 @@ class Petal(_Section):
 
     @field_validator("scoop_angles", mode="after")
     @classmethod
-    def _scoop_angles(cls, angles: list[pint.Quantity]) -> list[pint.Quantity]:
+    def _scoop_angles(cls, angles: list[Value]) -> list[Value]:
         if not 1 <= len(angles) <= MAX_SCOOP_SEGMENTS:
             raise ValueError(
                 f"expected 1 to {MAX_SCOOP_SEGMENTS} scoop segments, got {len(angles)}"
@@ -523,7 +522,7 @@ class Petal(_Section):
 
     @field_validator("scoop_radii", mode="after")
     @classmethod
-    def _radii_increase(cls, radii: list[pint.Quantity]) -> list[pint.Quantity]:
+    def _radii_increase(cls, radii: list[Value]) -> list[Value]:
         for i in range(1, len(radii)):
             if not to_si(radii[i], "length") > to_si(radii[i - 1], "length"):
                 raise FieldError(
@@ -535,7 +534,7 @@ class Petal(_Section):
 
     @field_validator("half_angle", mode="after")
     @classmethod
-    def _half_angle(cls, angle: pint.Quantity | None) -> pint.Quantity | None:
+    def _half_angle(cls, angle: Value | None) -> Value | None:
         if angle is not None and not 0.0 < _deg(angle) <= 90.0:
             raise ValueError(
                 f"expected a petal half-angle in (0, 90] deg, got '{display_quantity(angle)}'"
@@ -544,7 +543,7 @@ class Petal(_Section):
 
     @field_validator("base_angle", mode="after")
     @classmethod
-    def _base_angle(cls, angle: pint.Quantity) -> pint.Quantity:
+    def _base_angle(cls, angle: Value) -> Value:
         if not 0.0 < _deg(angle) < 180.0:
             raise ValueError(
                 f"expected a base angle between 0 and 180 deg, got '{display_quantity(angle)}'"
@@ -657,7 +656,7 @@ class Initial(_Section):
     """[initial]: the petals' initial rates and release."""
 
     pitch_rate: AngularVelocity = Field(
-        default_factory=lambda: Quantity(0.0, "rad/s"),
+        default_factory=lambda: Value(0.0, "rad/s"),
         description="Initial pitch rate of every petal (angular velocity).",
     )
     release_delay: list[NonNegativeTime] | None = Field(
@@ -676,8 +675,12 @@ class Initial(_Section):
     )
 
 
-# The core's built-in tables (sabotsep.integrate.tableaus()).
-TABLEAU_NAMES = tuple(t.key for t in _core.builtin_tableaus())
+@functools.cache
+def tableau_names() -> tuple[str, ...]:
+    """The core's built-in tables (sabotsep.integrate.tableaus()), loaded
+    when a case names a method (loading checks every table's order conditions)."""
+    return tuple(t.key for t in _core.builtin_tableaus())
+
 DEFAULT_END_TIME = "2.25 ms"  # Table 1 deck line 4 (inferred)
 
 
@@ -686,8 +689,9 @@ DEFAULT_END_TIME = "2.25 ms"  # Table 1 deck line 4 (inferred)
 MODEL_CHOICES: dict[str, list[str]] = _core.model_choices()
 
 
-def _choice(field: str) -> Any:
-    """A name from the core's list for `field` (e.g. "models.newtonian")."""
+def _choice(field: str) -> AfterValidator:
+    """A check that a name is in the core's list for `field` (e.g.
+    "models.newtonian"): `Annotated[str, _choice(field)]`."""
     names = MODEL_CHOICES[field]
 
     def known(value: str) -> str:
@@ -696,12 +700,12 @@ def _choice(field: str) -> Any:
             raise ValueError(f"expected one of {expected}, got {value!r}")
         return value
 
-    return Annotated[str, AfterValidator(known)]
+    return AfterValidator(known)
 
 
 def presets() -> dict[str, dict[str, dict[str, Any]]]:
     """The core's presets: each a complete model set and its integrator."""
-    return _core.presets()  # type: ignore[no-any-return]
+    return _core.presets()
 
 
 class Solver(_Section):
@@ -714,11 +718,11 @@ class Solver(_Section):
             "preset's."
         ),
     )
-    controller: _choice("solver.controller") | None = Field(
+    controller: Annotated[str, _choice("solver.controller")] | None = Field(
         default=None,
         description="Step-size controller ('standard', 'pi' or 'halving'); unset: the preset's.",
     )
-    propagate: _choice("solver.propagate") | None = Field(
+    propagate: Annotated[str, _choice("solver.propagate")] | None = Field(
         default=None,
         description=(
             "Which solution of the pair is carried on ('lower' or 'higher'); unset: the preset's."
@@ -735,7 +739,7 @@ class Solver(_Section):
         description="Absolute error tolerance on the scaled states (number > 0).",
     )
     first_step: PositiveTime = Field(
-        default_factory=lambda: Quantity(5e-5, "s"),
+        default_factory=lambda: Value(5e-5, "s"),
         description="First step size (time > 0, ≤ max_step); deck line 3.",
     )
     # None: no cap, the tolerance alone sets the step (model.md §3.8).
@@ -747,7 +751,7 @@ class Solver(_Section):
         ),
     )
     output_interval: PositiveTime = Field(
-        default_factory=lambda: Quantity(1e-5, "s"),
+        default_factory=lambda: Value(1e-5, "s"),
         description="Spacing of the output rows (time > 0); deck line 4.",
     )
     end_time: PositiveTime | None = Field(
@@ -767,10 +771,12 @@ class Solver(_Section):
     @field_validator("method", mode="after")
     @classmethod
     def _known_method(cls, method: str | None) -> str | None:
-        user_file = method is not None and method.endswith((".json", ".toml"))
-        if method is not None and method not in TABLEAU_NAMES and not user_file:
+        if method is None:
+            return None
+        user_file = method.endswith((".json", ".toml"))
+        if method not in tableau_names() and not user_file:
             raise ValueError(
-                f"expected a tableau name ({', '.join(TABLEAU_NAMES)}) or a .json/.toml tableau "
+                f"expected a tableau name ({', '.join(tableau_names())}) or a .json/.toml tableau "
                 f"file, got {method!r}"
             )
         if user_file:  # refused here, as bad input, rather than when the run starts
@@ -802,41 +808,41 @@ class Models(_Section):
     """The preset and the choices written over it; the core expands the
     preset at run time, so changing it changes every choice left unset."""
 
-    preset: _choice("models.preset") = Field(
+    preset: Annotated[str, _choice("models.preset")] = Field(
         default="modified",
         description=(
             "The paper's two codes ('modified' or 'original'): the core expands it at run time "
             "into every model and solver choice left unset."
         ),
     )
-    scoop_geometry: _choice("models.scoop_geometry") | None = Field(
+    scoop_geometry: Annotated[str, _choice("models.scoop_geometry")] | None = Field(
         default=None,
         description=(
             "Scoop in the interaction region: 'segments' (multi-segment) or 'single_cone' (one "
             "cone from the first to the last scoop point); unset: the preset's."
         ),
     )
-    detached_scoop: _choice("models.detached_scoop") | None = Field(
+    detached_scoop: Annotated[str, _choice("models.detached_scoop")] | None = Field(
         default=None,
         description=(
             "Pressure on the scoop once its shock detaches ('linear' or 'parabolic'); unset: the "
             "preset's."
         ),
     )
-    newtonian: _choice("models.newtonian") | None = Field(
+    newtonian: Annotated[str, _choice("models.newtonian")] | None = Field(
         default=None,
         description=(
             "Newtonian flavour in free flight ('modified' or 'straight'); unset: the preset's."
         ),
     )
-    side_faces: _choice("models.side_faces") | None = Field(
+    side_faces: Annotated[str, _choice("models.side_faces")] | None = Field(
         default=None,
         description=(
             "Side faces in free flight: 'actual' (the petal's, given or computed) or 'cylinder' "
             "(a plain cylindrical petal's); unset: the preset's."
         ),
     )
-    pulse: _choice("models.pulse") | None = Field(
+    pulse: Annotated[str, _choice("models.pulse")] | None = Field(
         default=None,
         description="Underside pressure pulse ('zukoski' or 'none'); unset: the preset's.",
     )
@@ -852,21 +858,21 @@ class Models(_Section):
         ge=0.0,
         description="Multiplies the underside pressure (number ≥ 0); unset: the preset's (1.0).",
     )
-    underside_choking: _choice("models.underside_choking") | None = Field(
+    underside_choking: Annotated[str, _choice("models.underside_choking")] | None = Field(
         default=None,
         description=(
             "Underside channel choking judgement ('never' or 'exit_narrower', docs/model.md "
             "§6.3.4); unset: the preset's."
         ),
     )
-    attached_corner: _choice("models.attached_corner") | None = Field(
+    attached_corner: Annotated[str, _choice("models.attached_corner")] | None = Field(
         default=None,
         description=(
             "Corner behind an attached single cone: 'scoop_state' or 'sonic_pitot' (docs/model.md"
             " §6.4.1); unset: the preset's."
         ),
     )
-    scoop_loading: _choice("models.scoop_loading") | None = Field(
+    scoop_loading: Annotated[str, _choice("models.scoop_loading")] | None = Field(
         default=None,
         description=(
             "Scoop loading in the interaction region: 'literal' or 'cavity' (docs/model.md "
@@ -874,7 +880,7 @@ class Models(_Section):
         ),
     )
     # unset, the attitude form follows the discard (the core's rule)
-    attitude: _choice("models.attitude") | None = Field(
+    attitude: Annotated[str, _choice("models.attitude")] | None = Field(
         default=None,
         description=(
             "Attitude form ('planar', 'quaternion' or 'euler313'); unset: planar for symmetric "
@@ -882,21 +888,21 @@ class Models(_Section):
         ),
     )
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)
-    interaction: _choice("models.interaction") | None = Field(
+    interaction: Annotated[str, _choice("models.interaction")] | None = Field(
         default=None,
         description=(
             "Interaction-region pressures: 'paper' (the code's) or 'analytic' (paper §4's "
             "constant P0/P2, docs/model.md §10.1); unset: the preset's."
         ),
     )
-    pivot: _choice("models.pivot") | None = Field(
+    pivot: Annotated[str, _choice("models.pivot")] | None = Field(
         default=None,
         description=(
             "Where the petal rests on the rod ('aft_end', docs/model.md §7.3); unset: the preset's."
         ),
     )
     # how the petal is held on the rod (model.md §4.4)
-    contact: _choice("models.contact") | None = Field(
+    contact: Annotated[str, _choice("models.contact")] | None = Field(
         default=None,
         description=(
             "How the petal is held on the rod: 'frictionless', 'hinge' or 'springs' "
@@ -908,7 +914,7 @@ class Models(_Section):
 class Simulation(_Section):
     """[simulation]: symmetric or asymmetric discard."""
 
-    discard: _choice("simulation.discard") = Field(
+    discard: Annotated[str, _choice("simulation.discard")] = Field(
         default="symmetric",
         description=(
             "'symmetric' (all petals alike) or 'asymmetric' (each with its own release delay and "
@@ -975,12 +981,6 @@ class Case(_Section):
                         ("projectile", name),
                         "required for simulation.discard = 'asymmetric' (the rod is a body)",
                     )
-        if self.simulation.discard == "asymmetric" and self.models.attitude == "planar":
-            raise FieldError(
-                ("models", "attitude"),
-                "'planar' holds a petal in its plane of symmetry, which asymmetric discard "
-                "does not: expected 'quaternion' or 'euler313'",
-            )
         n = self.petal.petal_count()
         for name in ("release_delay", "pitch_rates"):
             values = getattr(self.initial, name)
@@ -1003,7 +1003,7 @@ class Case(_Section):
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], origin: str = "") -> Case:
         """Validate a parsed TOML document; errors become one CaseError."""
-        bad = _non_finite(data)
+        bad = non_finite(data)
         if bad:
             raise CaseError([(p, f"expected a finite number, got {v!r}") for p, v in bad], origin)
         try:
@@ -1042,7 +1042,7 @@ class Case(_Section):
         data = self.to_dict()
         petal = data["petal"]
         petal.setdefault("count", self.petal.petal_count())
-        half_angle = Quantity(math.degrees(self.petal.half_angle_si()), "deg")
+        half_angle = Value(math.degrees(self.petal.half_angle_si()), "deg")
         petal.setdefault("half_angle", format_quantity(half_angle))
         out = Case.from_dict(data, self.meta.name)
         _RESOLVED[id(out)] = out
@@ -1051,7 +1051,7 @@ class Case(_Section):
     def run_choices(self) -> dict[str, Any]:
         """Every model and solver choice this case runs with, as the core
         resolves them: {"preset", "models": {...}, "attitude", "method", ...}."""
-        return _core.run_choices(self.to_core_json())  # type: ignore[no-any-return]
+        return _core.run_choices(self.to_core_json())
 
     def petal_geometry(self) -> dict[str, Any]:
         """The petal as the core builds it, in SI about O: profile, front
@@ -1137,12 +1137,7 @@ class Case(_Section):
         return self.models.model_dump(exclude_none=True)
 
     def to_core_json(self) -> str:
-        bad = _non_finite(self.core_dict())  # e.g. a huge value that overflows in SI units
-        if bad:
-            raise CaseError(
-                [(p, f"is {v!r} in SI units: expected a finite number") for p, v in bad],
-                self.meta.name,
-            )
+        """The problem as the core's JSON (checked for non-finite numbers when built)."""
         return self.core_problem.problem_json()
 
     # ---- notebook display (sabotsep.display)
@@ -1183,17 +1178,6 @@ _describe_fields(Case)
 # Cases that are the result of `resolved()` (by id, held weakly): resolving
 # one again gives an equal case, so it is not validated again.
 _RESOLVED: weakref.WeakValueDictionary[int, Case] = weakref.WeakValueDictionary()
-
-
-def _non_finite(data: Any, path: str = "") -> list[tuple[str, float]]:
-    """(path, value) of every inf or nan number in nested dicts and lists."""
-    if isinstance(data, float):
-        return [] if math.isfinite(data) else [(path, data)]
-    if isinstance(data, Mapping):
-        return [bad for k, v in data.items() for bad in _non_finite(v, f"{path}.{k}".lstrip("."))]
-    if isinstance(data, list | tuple):
-        return [bad for i, v in enumerate(data) for bad in _non_finite(v, f"{path}[{i}]")]
-    return []
 
 
 # ---------------------------------------------------------------- loading cases
@@ -1238,7 +1222,7 @@ def load_case(name_or_path: str | Path, overrides: Mapping[str, Any] | None = No
             stat = path.stat()
         except OSError as err:
             raise CaseError([("", f"cannot read {text_name!r}: {err.strerror}")]) from None
-        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        key: tuple[Any, ...] = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
         source: tuple[Any, str] = (lambda: _read_text(path, text_name), path.name)
     else:
         entry = _builtin_dir() / f"{text_name}.toml"

@@ -18,7 +18,7 @@ from concurrent.futures import (
 from typing import Any
 
 Chunk = tuple[int, list[str]]
-Columns = dict[str, list[Any]]
+Columns = dict[str, Any]  # name -> the core's array (or list, for "error"), one entry per run
 OnDone = Callable[[int, Columns], None]
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
@@ -32,8 +32,9 @@ def run_chunk(problems: list[str], stations_m: list[float], threads: int | None)
     """Run one chunk in the core's batch; module level so workers can import it."""
     from sabotsep import _core
 
-    raw = _core.simulate_batch(problems, list(stations_m), threads)
-    return {name: list(values) for name, values in raw.items()}
+    # The core's arrays as they are: they pickle for the process and Dask
+    # workers, and the chunk's table takes them without a conversion.
+    return dict(_core.simulate_batch(problems, list(stations_m), threads))
 
 
 class ThreadExecutor:
@@ -45,16 +46,32 @@ class ThreadExecutor:
         self.threads = threads
 
     def run(self, chunks: Iterable[Chunk], stations_m: list[float], on_done: OnDone) -> None:
-        # The next chunk's problems are built while the core runs this one
-        # (it releases the GIL): building them is a fifth of a symmetric
-        # run's cost, which would otherwise be added to it.
+        # A pipeline, so that the core's pool waits for no Python work (the
+        # core releases the GIL): one thread builds the next chunk's
+        # problems, one runs the core on a chunk and queues the next, and
+        # this one stores the chunk before (its table and file, a tenth of a
+        # symmetric run's cost).
         it = iter(chunks)
-        with ThreadPoolExecutor(max_workers=1) as ahead:
+        ahead = ThreadPoolExecutor(max_workers=1)
+        core = ThreadPoolExecutor(max_workers=1)  # one chunk at a time, in order
+        try:
             upcoming = ahead.submit(next, it, None)
-            while (chunk := upcoming.result()) is not None:
-                upcoming = ahead.submit(next, it, None)
-                cid, problems = chunk
-                on_done(cid, run_chunk(problems, stations_m, self.threads))
+            running: tuple[int, Future] | None = None
+            while True:
+                chunk = upcoming.result()
+                queued = None
+                if chunk is not None:
+                    upcoming = ahead.submit(next, it, None)
+                    cid, problems = chunk
+                    queued = (cid, core.submit(run_chunk, problems, stations_m, self.threads))
+                if running is not None:
+                    on_done(running[0], running[1].result())
+                if queued is None:
+                    return
+                running = queued
+        finally:  # stopped early (an error, Ctrl-C): the queued chunks are dropped
+            ahead.shutdown(wait=True, cancel_futures=True)
+            core.shutdown(wait=True, cancel_futures=True)
 
     def close(self) -> None:
         pass

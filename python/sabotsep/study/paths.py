@@ -10,17 +10,14 @@ mapping of `sabotsep.problem`.
 
 from __future__ import annotations
 
-import json
 import re
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
-import pint
-
 from sabotsep.case import Case, CaseError, CaseWarning, warn_held_freestream
-from sabotsep.problem import ProblemPatchError
-from sabotsep.units import Quantity, to_si
+from sabotsep.problem import CaseProblem, ProblemPatchError
+from sabotsep.units import Value, to_si, unit_symbol
 
 # The issue's spelling of the scoop lists, accepted as well.
 ALIASES = {"petal.scoop.angles": "petal.scoop_angles", "petal.scoop.radii": "petal.scoop_radii"}
@@ -46,7 +43,7 @@ def split_index(path: str) -> tuple[str, int | None]:
 
 
 def case_value(case: Case, path: str) -> Any:
-    """The value of a field of the case (a pint quantity or a plain value)."""
+    """The value of a field of the case (a `units.Value` or a plain value)."""
     node: Any = case
     for part in re.findall(r"[A-Za-z_][A-Za-z0-9_]*|\[\d+\]", path):
         try:
@@ -74,13 +71,14 @@ class CasePatcher:
         self._units: dict[str, str] = {}
         # (scale, offset) from a value in `unit_of(path)` to SI, per field
         self._to_si: dict[str, tuple[float, float]] = {}
+        self._plans: dict[str, tuple[tuple[str, int | None], bool]] = {}
 
     def unit_of(self, path: str) -> str:
         path = canonical(path)
         if path not in self._units:
             value = case_value(self.case, path)
-            if isinstance(value, pint.Quantity):
-                self._units[path] = f"{value.units:~}" if str(value.units) else ""
+            if isinstance(value, Value):
+                self._units[path] = unit_symbol(value)
             elif isinstance(value, int | float) and not isinstance(value, bool):
                 self._units[path] = ""
             else:
@@ -90,11 +88,11 @@ class CasePatcher:
     def nominal(self, path: str) -> float:
         """The case's value of the field, in `unit_of(path)`."""
         value = case_value(self.case, canonical(path))
-        return float(value.magnitude) if isinstance(value, pint.Quantity) else float(value)
+        return value.magnitude if isinstance(value, Value) else float(value)
 
     def quantity(self, path: str, value: float) -> Any:
         unit = self.unit_of(path)
-        return Quantity(value, unit) if unit else value
+        return Value(value, unit) if unit else value
 
     def is_patched(self, path: str) -> bool:
         """True when the field is patched into the SI problem (a numeric field),
@@ -113,13 +111,13 @@ class CasePatcher:
                 self._to_si[path] = (1.0, 0.0)
             else:
                 kind = getattr(check, "kind", None)
-                zero = to_si(Quantity(0.0, unit), kind) if kind else 0.0
-                one = to_si(Quantity(1.0, unit), kind) if kind else 1.0
+                zero = to_si(Value(0.0, unit), kind) if kind else 0.0
+                one = to_si(Value(1.0, unit), kind) if kind else 1.0
                 self._to_si[path] = (one - zero, zero)
         scale, offset = self._to_si[path]
         return offset + scale * float(value)
 
-    def validate(self, rows: list[Mapping[str, float]]) -> None:
+    def validate(self, rows: Sequence[Mapping[str, float]]) -> None:
         """Put each varied field's least and greatest value through the case's
         whole validation once (each run re-checks only its fields' ranges);
         cross-field limits between two varied fields are the core's checks."""
@@ -137,28 +135,52 @@ class CasePatcher:
                     raise StudyError(f"{path} = {value:g} {self.unit_of(path)}: {err}") from None
         warn_held_freestream(self.case.freestream, map(canonical, paths))  # once per study
 
+    def _plan(self, path: str) -> tuple[tuple[str, int | None], bool]:
+        """(field, list index) of a study path, and whether it is patched;
+        worked out once per path (a study asks for every run)."""
+        plan = self._plans.get(path)
+        if plan is None:
+            plan = self._plans[path] = (split_index(canonical(path)), self.is_patched(path))
+        return plan
+
+    def _split(
+        self, values: Mapping[str, float]
+    ) -> tuple[CaseProblem, dict[tuple[str, int | None], float]]:
+        """The problem to patch (the case's own, or one with the non-numeric
+        fields overridden) and the SI changes to patch into it."""
+        changes, slow = {}, {}
+        for path, value in values.items():
+            where, patched = self._plan(path)
+            if patched:
+                changes[where] = self.si_value(path, value)
+            else:
+                slow[path] = value
+        if not slow:
+            return self.base, changes
+        overrides = {canonical(p): _as_text(self.quantity(p, v)) for p, v in slow.items()}
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", CaseWarning)
+                return self.case.with_overrides(overrides).core_problem, changes
+        except CaseError as err:
+            raise StudyError(str(err)) from None
+
     def problem(self, values: Mapping[str, float]) -> dict[str, Any]:
         """The core problem (SI dict) with the fields set to the values."""
-        patched = {p: v for p, v in values.items() if self.is_patched(p)}
-        slow = {p: v for p, v in values.items() if not self.is_patched(p)}
-        base = self.base
-        if slow:
-            overrides = {canonical(p): _as_text(self.quantity(p, v)) for p, v in slow.items()}
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", CaseWarning)
-                    base = self.case.with_overrides(overrides).core_problem
-            except CaseError as err:
-                raise StudyError(str(err)) from None
-        changes = {split_index(canonical(p)): self.si_value(p, v) for p, v in patched.items()}
+        base, changes = self._split(values)
         try:
             return base.patched(changes)
         except ProblemPatchError as err:
             raise StudyError(str(err)) from None
 
     def problem_json(self, values: Mapping[str, float]) -> str:
-        return json.dumps(self.problem(values))
+        """`problem` as the core's JSON."""
+        base, changes = self._split(values)
+        try:
+            return base.patched_json(changes)
+        except ProblemPatchError as err:
+            raise StudyError(str(err)) from None
 
 
 def _as_text(value: Any) -> Any:
-    return f"{value.magnitude!r} {value.units:~}" if isinstance(value, pint.Quantity) else value
+    return f"{value.magnitude!r} {value.unit}" if isinstance(value, Value) else value
