@@ -284,7 +284,7 @@ class Freestream(_Section):
             return to_si(self.density, "density")
         assert self.temperature is not None
         r_gas = to_si(self.gas_constant, "specific gas constant")
-        return _core.freestream_density(  # type: ignore[no-any-return]
+        return _core.freestream_density(
             self.pressure_si(), r_gas, to_si(self.temperature, "temperature")
         )
 
@@ -293,13 +293,13 @@ class Freestream(_Section):
         if self.temperature is not None:
             return to_si(self.temperature, "temperature")
         r_gas = to_si(self.gas_constant, "specific gas constant")
-        return _core.freestream_temperature(  # type: ignore[no-any-return]
+        return _core.freestream_temperature(
             self.pressure_si(), r_gas, self.density_si()
         )
 
     def derived_speed_of_sound_si(self) -> float:
         """a = sqrt(γ p / ρ) (perfect gas, §8.3)."""
-        return _core.freestream_speed_of_sound(  # type: ignore[no-any-return]
+        return _core.freestream_speed_of_sound(
             self.gamma, self.pressure_si(), self.density_si()
         )
 
@@ -577,7 +577,9 @@ class Petal(_Section):
                 f"mass_properties = 'given' needs {', '.join(missing)}; or set "
                 "mass_properties = 'computed' and give the material density",
             )
-        iyy, izz, iyz = (to_si(q, "moment of inertia") for q in (self.iyy, self.izz, self.iyz))
+        iyy, izz, iyz = (
+            to_si(q, "moment of inertia") for q in (self.iyy, self.izz, self.iyz) if q is not None
+        )  # none is None: checked just above
         if not iyy * izz - iyz**2 > 0:
             raise FieldError(
                 ("iyz",),
@@ -1061,7 +1063,7 @@ class Case(_Section):
 
     @functools.cached_property
     def _petal_geometry(self) -> dict[str, Any]:
-        return _core.petal_outline(self.core_dict()["petal"])  # type: ignore[no-any-return]
+        return _core.petal_outline(self.core_dict()["petal"])
 
     def computed_notes(self) -> list[str]:
         """What the core computes for this petal, one line each, in SI: the
