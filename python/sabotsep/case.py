@@ -472,6 +472,8 @@ class Models(_Section):
     underside_choking: _choice("models.underside_choking") | None = None
     attached_corner: _choice("models.attached_corner") | None = None
     scoop_loading: _choice("models.scoop_loading") | None = None
+    reference_pressure: _choice("models.reference_pressure") | None = None
+    pulse_base: _choice("models.pulse_base") | None = None
     # unset, the attitude form follows the discard (the core's rule)
     attitude: _choice("models.attitude") | None = None
     # "analytic": paper §4's constant P0/P2 pressures in the interaction region (model.md §10.1)

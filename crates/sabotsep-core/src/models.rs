@@ -125,6 +125,28 @@ choice! {
 }
 
 choice! {
+    /// The pressure the loads are taken against (model.md §6.4.4).
+    ReferencePressure = "models.reference_pressure" {
+        /// Every loaded face at p − p∞; the faces the flow model does not
+        /// load (outer surface, base) at p∞, which cancels.
+        Gauge = "gauge",
+        /// Absolute pressures: the outer surface at its leeward level once
+        /// pitched, the base at the base-pressure level.
+        Absolute = "absolute",
+    }
+}
+
+choice! {
+    /// The level the underside pulse is scaled on (model.md §6.3.3).
+    PulseBase = "models.pulse_base" {
+        /// Zukoski's separation plateau over P2 behind the corner.
+        Corner = "corner",
+        /// The underside stream brought to rest behind a normal shock (its pitot level).
+        Stagnation = "stagnation",
+    }
+}
+
+choice! {
     /// The attitude states (model.md §4.5); unset, it follows the discard.
     Attitude = "models.attitude" {
         Planar = "planar",
@@ -192,6 +214,8 @@ pub fn all_choices() -> Vec<(&'static str, Vec<&'static str>)> {
         entry::<UndersideChoking>(),
         entry::<AttachedCorner>(),
         entry::<ScoopLoading>(),
+        entry::<ReferencePressure>(),
+        entry::<PulseBase>(),
         entry::<Attitude>(),
         entry::<Interaction>(),
         entry::<Pivot>(),
@@ -254,6 +278,8 @@ pub struct ModelSet {
     pub underside_choking: UndersideChoking,
     pub attached_corner: AttachedCorner,
     pub scoop_loading: ScoopLoading,
+    pub reference_pressure: ReferencePressure,
+    pub pulse_base: PulseBase,
     pub interaction: Interaction,
     pub pivot: Pivot,
     pub contact: Contact,
@@ -282,6 +308,8 @@ impl Preset {
             underside_choking: UndersideChoking::Never,
             attached_corner: AttachedCorner::SonicPitot,
             scoop_loading: ScoopLoading::Literal,
+            reference_pressure: ReferencePressure::Gauge,
+            pulse_base: PulseBase::Corner,
             interaction: Interaction::Paper,
             pivot: Pivot::AftEnd,
             contact: Contact::Frictionless,
@@ -354,6 +382,8 @@ mod tests {
         round_trips::<UndersideChoking>();
         round_trips::<AttachedCorner>();
         round_trips::<ScoopLoading>();
+        round_trips::<ReferencePressure>();
+        round_trips::<PulseBase>();
         round_trips::<Attitude>();
         round_trips::<Interaction>();
         round_trips::<Pivot>();
@@ -361,7 +391,7 @@ mod tests {
         round_trips::<Controller>();
         round_trips::<Propagate>();
         round_trips::<Discard>();
-        assert_eq!(all_choices().len(), 16);
+        assert_eq!(all_choices().len(), 18);
     }
 
     #[test]

@@ -4,11 +4,13 @@
 //!
 //! All pressures here are gauge pressures p − p∞: a closed petal surface at
 //! uniform p∞ carries no load, so faces the model does not load (outer
-//! surface, base) are at p∞ and drop out.
+//! surface, base) are at p∞ and drop out; `reference_pressure = "absolute"`
+//! gives them their own level (model.md §6.4.4, [`super::leeward`]).
 
 use nalgebra::Vector3;
 
 use super::flow::FlowState;
+use super::leeward::LeewardFaces;
 pub use super::pitch::Pitch;
 use super::scoop::{PreparedStrip, RadialPressure};
 use super::underside::{
@@ -17,7 +19,7 @@ use super::underside::{
 use super::{AeroError, Load};
 use crate::gas::{self, ShockBranch, Turn};
 use crate::geometry::{ConicalStrip, SideFace};
-use crate::models::{AttachedCorner, ScoopLoading};
+use crate::models::{AttachedCorner, ReferencePressure, ScoopLoading};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Pressure over a scoop behind a detached shock (model.md §6.4.1).
@@ -186,6 +188,8 @@ pub struct InteractionModel {
     pub attached_corner: AttachedCorner,
     /// How the scoop is loaded while the petals are closed (model.md §6.4.1).
     pub scoop_loading: ScoopLoading,
+    /// Whether the outer surface and base carry their own level (model.md §6.4.4).
+    pub reference_pressure: ReferencePressure,
 }
 
 /// The interaction load and what produced it.
@@ -214,6 +218,8 @@ pub struct InteractionSurfaces {
     pub side_faces: Vec<PreparedSideFace>,
     /// 2 R1 sin φo (R1 the underside band radius): the underside band's load per unit of ∫p ds.
     pub band_width: f64,
+    /// The outer surface and the base, loaded only by the absolute reading.
+    pub leeward: LeewardFaces,
 }
 
 impl InteractionSurfaces {
@@ -222,6 +228,7 @@ impl InteractionSurfaces {
         underside_length: f64,
         underside_radius: f64,
         side_faces: &[SideFace],
+        leeward: LeewardFaces,
         phi_o: f64,
     ) -> Result<Self, AeroError> {
         let scoop = scoop
@@ -236,6 +243,7 @@ impl InteractionSurfaces {
                 .map(|f| PreparedSideFace::new(f, underside_length, phi_o))
                 .collect(),
             band_width: 2.0 * underside_radius * phi_o.sin(),
+            leeward,
         })
     }
 }
@@ -314,6 +322,9 @@ impl InteractionModel {
         let underside = underside_load(&under.pressure, p_inf, self.underside_factor, surfaces);
         load += underside;
         load += side_face_load(&under.pressure, p_inf, self.underside_factor, surfaces);
+        if self.reference_pressure == ReferencePressure::Absolute {
+            load += surfaces.leeward.load(flow, &pose.pitch)?;
+        }
         Ok(InteractionLoad {
             load,
             scoop_flow: sp.flow,

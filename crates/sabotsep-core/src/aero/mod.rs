@@ -7,6 +7,7 @@ pub mod analytic_pressures;
 pub mod flow;
 pub mod freeflight;
 pub mod interaction;
+pub mod leeward;
 pub mod newtonian;
 pub mod pitch;
 pub mod scoop;

@@ -11,6 +11,7 @@
 
 use super::pitch::Pitch;
 use crate::gas::{self, FlowBranch, GasError};
+use crate::models::PulseBase;
 use std::f64::consts::{FRAC_PI_2, PI};
 use thiserror::Error;
 
@@ -410,6 +411,8 @@ pub struct UndersideModel {
     pub plateau: PlateauCorrelation,
     /// Scales the pulse's excess over the base level (1 = the correlation).
     pub pulse_factor: f64,
+    /// The level the pulse's peak is scaled on (model.md §6.3.3).
+    pub pulse_base: PulseBase,
     pub choking: ChokingJudgement,
 }
 
@@ -419,6 +422,7 @@ impl Default for UndersideModel {
             expansion_limit: ExpansionLimit::default(),
             plateau: PlateauCorrelation::default(),
             pulse_factor: 1.0,
+            pulse_base: PulseBase::Corner,
             choking: ChokingJudgement::default(),
         }
     }
@@ -472,8 +476,10 @@ pub struct CornerExpansion {
     pub capped: bool,
     /// Mach angle of the underside flow, rad.
     pub mu: f64,
-    /// p_plateau/p1 − 1 of the correlation at M2.
-    pub plateau_excess: f64,
+    /// The pulse peak's excess over P2, p_peak/P2 − 1: the plateau
+    /// correlation's at M2 (`pulse_base = "corner"`) or the M2 stream's
+    /// pitot ratio's (`"stagnation"`, model.md §6.3.3).
+    pub pulse_excess: f64,
     /// sin θf, cos θf of the inner scoop angle and cot μ, for eq. 10.
     pub sin_cos_theta_f: (f64, f64),
     pub cot_mu: f64,
@@ -528,7 +534,10 @@ impl UndersideModel {
             turning: unit.turning,
             capped: unit.capped,
             mu,
-            plateau_excess: self.plateau.pressure_ratio(unit.mach) - 1.0,
+            pulse_excess: match self.pulse_base {
+                PulseBase::Corner => self.plateau.pressure_ratio(unit.mach) - 1.0,
+                PulseBase::Stagnation => gas::pitot_pressure_ratio(unit.mach, gamma)? - 1.0,
+            },
             sin_cos_theta_f: theta_f_inner.sin_cos(),
             cot_mu: mu.cos() / mu.sin(),
         })
@@ -651,7 +660,7 @@ impl UndersideModel {
         let pressure = match pulse {
             Some(span) => UndersidePressure::Triangular {
                 base: base.pressure,
-                peak: base.pressure * (1.0 + self.pulse_factor * expansion.plateau_excess),
+                peak: base.pressure * (1.0 + self.pulse_factor * expansion.pulse_excess),
                 start: span.start,
                 end: span.end,
             },

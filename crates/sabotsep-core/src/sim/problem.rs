@@ -9,6 +9,7 @@ use crate::aero::analytic_pressures::{AnalyticPressures, InteractionVariant};
 use crate::aero::flow::{FlowState, Freestream};
 use crate::aero::freeflight::FreeFlightSurfaces;
 use crate::aero::interaction::{DetachedShape, InteractionModel, InteractionSurfaces};
+use crate::aero::leeward::LeewardFaces;
 use crate::aero::newtonian::NewtonianModel;
 use crate::aero::underside::{ChokingJudgement, PlateauCorrelation, UndersideModel};
 use crate::aero::AeroError;
@@ -216,6 +217,7 @@ fn flow_models(
     let underside = UndersideModel {
         plateau: PlateauCorrelation::default(),
         pulse_factor,
+        pulse_base: m.pulse_base,
         choking,
         ..UndersideModel::default()
     };
@@ -229,6 +231,7 @@ fn flow_models(
         underside_factor: m.underside_factor,
         attached_corner: m.attached_corner,
         scoop_loading: m.scoop_loading,
+        reference_pressure: m.reference_pressure,
     };
     let analytic = match m.interaction {
         models::Interaction::Paper => None,
@@ -254,6 +257,8 @@ fn flow_models(
         u.z1 - u.z0,
         u.r,
         &geometry.side_faces,
+        LeewardFaces::new(&geometry.outer, &geometry.base, geometry.half_angle)
+            .map_err(AeroError::from)?,
         geometry.half_angle,
     )?;
     let free_surfaces = FreeFlightSurfaces::new(

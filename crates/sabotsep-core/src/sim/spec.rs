@@ -8,8 +8,8 @@ use super::SimError;
 use crate::geometry::PetalSpec;
 use crate::models::{
     check_names, AttachedCorner, Attitude, Contact, Controller, DetachedScoop, Discard,
-    Interaction, ModelSet, Newtonian, Pivot, Preset, Propagate, Pulse, ScoopGeometry, ScoopLoading,
-    SideFaces, UndersideChoking,
+    Interaction, ModelSet, Newtonian, Pivot, Preset, Propagate, Pulse, PulseBase,
+    ReferencePressure, ScoopGeometry, ScoopLoading, SideFaces, UndersideChoking,
 };
 
 #[derive(Debug, Clone, Deserialize)]
@@ -115,6 +115,8 @@ pub struct ModelSpec {
     pub underside_choking: Option<UndersideChoking>,
     pub attached_corner: Option<AttachedCorner>,
     pub scoop_loading: Option<ScoopLoading>,
+    pub reference_pressure: Option<ReferencePressure>,
+    pub pulse_base: Option<PulseBase>,
     pub interaction: Option<Interaction>,
     pub pivot: Option<Pivot>,
     pub contact: Option<Contact>,
@@ -137,6 +139,8 @@ impl ModelSpec {
             underside_choking: self.underside_choking.unwrap_or(p.underside_choking),
             attached_corner: self.attached_corner.unwrap_or(p.attached_corner),
             scoop_loading: self.scoop_loading.unwrap_or(p.scoop_loading),
+            reference_pressure: self.reference_pressure.unwrap_or(p.reference_pressure),
+            pulse_base: self.pulse_base.unwrap_or(p.pulse_base),
             interaction: self.interaction.unwrap_or(p.interaction),
             pivot: self.pivot.unwrap_or(p.pivot),
             contact: self.contact.unwrap_or(p.contact),

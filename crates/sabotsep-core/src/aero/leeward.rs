@@ -1,0 +1,107 @@
+//! The faces the interaction model does not load from the flow — the outer
+//! surface and the base — and the level they carry under
+//! `reference_pressure = "absolute"` (model.md §6.4.4).
+//!
+//! Over a closed petal a uniform pressure integrates to no load, so gauge
+//! loads (p − p∞ on the loaded faces) are absolute loads with every unloaded
+//! face at p∞. The absolute reading gives those faces their own level p_L:
+//! its load is the gauge load plus (p_L − p∞) times the face's load per
+//! pascal, which is all this module adds.
+
+use nalgebra::Vector3;
+
+use super::flow::FlowState;
+use super::pitch::Pitch;
+use super::scoop::{PreparedStrip, RadialPressure, SurfaceError};
+use super::{AeroError, Load};
+use crate::gas;
+use crate::geometry::{ConicalStrip, CylinderBand};
+
+/// Load of a uniform 1 Pa on a cylindrical band r = const, z ∈ [z0, z1],
+/// φ ∈ [−φo, φo], about O (model.md §6.4.4): with n̂ = s ρ̂,
+/// F = −∫ n̂ dA = (0, −2 s r (z1 − z0) sin φo, 0),
+/// M_x = s r sin φo (z1² − z0²).
+pub fn band_unit_load(band: &CylinderBand, phi_o: f64) -> Load {
+    let s = if band.outward { 1.0 } else { -1.0 };
+    let sin_o = phi_o.sin();
+    Load {
+        force: Vector3::new(0.0, -2.0 * s * band.r * (band.z1 - band.z0) * sin_o, 0.0),
+        moment: Vector3::new(
+            s * band.r * sin_o * (band.z1 * band.z1 - band.z0 * band.z0),
+            0.0,
+            0.0,
+        ),
+    }
+}
+
+/// The outer surface's and the base's loads per pascal, about O, prepared
+/// once per problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeewardFaces {
+    pub outer: Load,
+    pub base: Load,
+}
+
+impl LeewardFaces {
+    pub fn new(
+        outer: &CylinderBand,
+        base: &ConicalStrip,
+        phi_o: f64,
+    ) -> Result<Self, SurfaceError> {
+        let base = PreparedStrip::new(base, phi_o)?.load(&RadialPressure::constant(1.0)?);
+        Ok(Self {
+            outer: band_unit_load(outer, phi_o),
+            base,
+        })
+    }
+
+    /// What the absolute reading adds to the gauge load:
+    /// (p_outer − p∞) U_outer + (p_base − p∞) U_base (model.md §6.4.4).
+    pub fn load(&self, flow: &FlowState, pitch: &Pitch) -> Result<Load, AeroError> {
+        let p_inf = flow.free.pressure;
+        let levels = leeward_levels(flow, pitch)?;
+        let (g_outer, g_base) = (levels.outer - p_inf, levels.base - p_inf);
+        Ok(Load {
+            force: g_outer * self.outer.force + g_base * self.base.force,
+            moment: g_outer * self.outer.moment + g_base * self.base.moment,
+        })
+    }
+}
+
+/// The absolute pressures of the unloaded faces, Pa (model.md §6.4.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeewardLevels {
+    pub outer: f64,
+    pub base: f64,
+}
+
+/// Base pressure p_b = p∞ + q∞ Cp_b with Cp_b = −1/M∞² (p∞ (1 − γ/2) for a
+/// perfect gas, q∞ = γ p∞ M∞²/2; model.md §6.4.4).
+pub fn base_pressure(flow: &FlowState) -> f64 {
+    flow.free.pressure - flow.q / (flow.mach * flow.mach)
+}
+
+/// The outer surface at pitch α (front out positive) turns away from the
+/// freestream by α: for α > 0 the freestream expands through α
+/// (ν(M_L) = ν(M∞) + α, p_L = p∞ (p/p0)(M_L)/(p/p0)(M∞)), never below the
+/// base level; for α ≤ 0 it stays at p∞ (unpitched: parallel to the flow,
+/// Newtonian shadow). The base is at the base level (model.md §6.4.4).
+pub fn leeward_levels(flow: &FlowState, pitch: &Pitch) -> Result<LeewardLevels, AeroError> {
+    let p_inf = flow.free.pressure;
+    let g = flow.free.gamma;
+    let base = base_pressure(flow);
+    let outer = if pitch.sin > 0.0 {
+        let nu = gas::prandtl_meyer(flow.mach, g)? + pitch.sin.atan2(pitch.cos);
+        if nu >= gas::prandtl_meyer_max(g)? {
+            base
+        } else {
+            let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
+            let ratio = gas::stagnation_pressure_ratio(flow.mach, g)?
+                / gas::stagnation_pressure_ratio(m_l, g)?;
+            (p_inf * ratio).max(base)
+        }
+    } else {
+        p_inf
+    };
+    Ok(LeewardLevels { outer, base })
+}
