@@ -34,6 +34,31 @@ def test_the_readings_are_the_default_each_alternative_and_the_cross_product():
         assert want in keys, f"cross product {values} is missing"
 
 
+def test_every_open_choice_of_the_core_is_studied_and_the_issues_three_are_crossed():
+    assert set(rd.OPEN_CHOICES) == {
+        "attached_corner",
+        "scoop_loading",
+        "contact",
+        "reference_pressure",
+        "pulse_base",
+    }
+    assert rd.CROSSED == ("scoop_loading", "contact", "reference_pressure")
+    names = rd.choice_names()
+    assert names["reference_pressure"] == ["gauge", "absolute"]
+    assert names["pulse_base"] == ["corner", "stagnation"]
+    default = rd.default_reading(load_case("hvp_009"))
+    found = rd.readings_of(default)
+    crossed = 1
+    for key in rd.CROSSED:
+        crossed *= len(names[key])
+    alone = sum(len(names[k]) - 1 for k in rd.OPEN_CHOICES)
+    # The default and the one-at-a-time alternatives are members of the cross
+    # product unless they change a choice outside it.
+    outside = sum(len(names[k]) - 1 for k in rd.OPEN_CHOICES if k not in rd.CROSSED)
+    assert len(found) == crossed + outside
+    assert alone >= outside
+
+
 @pytest.fixture(scope="module")
 def small():
     default = rd.default_reading(load_case("hvp_009"))

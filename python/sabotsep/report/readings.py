@@ -34,9 +34,9 @@ from sabotsep.report.paper import (
 )
 
 # The choices the paper leaves open (docs/model.md §14), in the order shown.
-OPEN_CHOICES = ("attached_corner", "scoop_loading", "contact")
+OPEN_CHOICES = ("attached_corner", "scoop_loading", "contact", "reference_pressure", "pulse_base")
 # Those that move results most: run as a full cross product.
-CROSSED = ("scoop_loading", "contact")
+CROSSED = ("scoop_loading", "contact", "reference_pressure")
 STATIONS_M = (1.0, 2.0, 3.0, 4.0, 5.0)
 
 # The paper's trends and Figure 9's claim, by the index of their Claim in
