@@ -294,10 +294,20 @@ def test_the_contact_model_reaches_the_core():
     from sabotsep.simulation import simulate
 
     case = quiet_load("hvp_009")
-    assert case.run_choices()["models"]["contact"] == "frictionless"
+    # Unset, the contact follows the discard (the core's Contact::default_for).
+    assert case.run_choices()["models"]["contact"] == "hinge"
+    asym_rod = {
+        "simulation.discard": "asymmetric",
+        "projectile.rod_mass": "0.05 kg",
+        "projectile.rod_inertia": "4.2e-5 kg*m^2",
+        "projectile.rod_axial_inertia": "2.3e-7 kg*m^2",
+    }
+    assert case.with_overrides(asym_rod).run_choices()["models"]["contact"] == "frictionless"
+    sliding = case.with_overrides({"models.contact": "frictionless"})
+    assert sliding.resolved().core_dict()["models"]["contact"] == "frictionless"
+    assert sliding.run_choices()["models"]["contact"] == "frictionless"
     hinged = case.with_overrides({"models.contact": "hinge"})
     assert hinged.resolved().core_dict()["models"]["contact"] == "hinge"
-    assert hinged.run_choices()["models"]["contact"] == "hinge"
     errors = rejected(lambda d: d["models"].update(contact="glue"))
     assert "frictionless" in errors["models.contact"] and "glue" in errors["models.contact"]
     asymmetric = hinged.with_overrides(

@@ -73,9 +73,11 @@ def test_run_writes_outputs_and_prints_a_summary(tmp_path, capsys, fake_simulati
 
 
 def test_run_printout_is_the_summary_for_petals_starting_in_free_flight(tmp_path, capsys):
-    """hvp_015's petals meet the free-flight switch at rest (t = 0): the
-    printout and summary.json say so alike, from the one summary."""
-    assert main(["run", "hvp_015", "--out", str(tmp_path)]) == EXIT_OK
+    """hvp_015's petals meet the free-flight switch at rest (t = 0) under the
+    literal, gauge reading: the printout and summary.json say so alike, from
+    the one summary."""
+    literal = ["--set", "models.scoop_loading=literal", "--set", "models.reference_pressure=gauge"]
+    assert main(["run", "hvp_015", *literal, "--out", str(tmp_path)]) == EXIT_OK
     out = capsys.readouterr().out
     summary = json.loads((tmp_path / "summary.json").read_text())
     for name, petal in summary["petals"].items():
@@ -204,10 +206,12 @@ def test_package_exports_the_simulation_entry_point():
 
 @pytest.mark.parametrize(
     ("preset", "free_flight_x_m", "r_mm", "alpha_deg"),
-    # References: each preset's models run to convergence (rtol 1e-10, DOP853;
-    # 3.6876 m, 141.41 mm, 81.13° and 4.3205 m, 32.278 mm, 22.309°); the
-    # tolerances are what the presets' own integrators reach at rtol 1e-5.
-    [("original", 3.6876, 141.41, 81.13), ("modified", 4.3205, 32.278, 22.309)],
+    # References: each preset's default readings (model.md §14.2: scoop_state,
+    # cavity, hinge, absolute, corner) run to convergence (DOP853, rtol 1e-10,
+    # atol 1e-12: 2.6418 m, 117.704 mm, 135.963° and 2.7754 m, 109.985 mm,
+    # 131.985°); the tolerances are what the presets' own integrators reach at
+    # rtol 1e-5.
+    [("original", 2.6418, 117.704, 135.963), ("modified", 2.7754, 109.985, 131.985)],
 )
 def test_a_shown_case_runs_under_the_preset_it_is_given(
     tmp_path, capsys, preset, free_flight_x_m, r_mm, alpha_deg

@@ -85,7 +85,8 @@ def test_shipped_file_loads_in_si():
     f = data.frame
     assert len(f) == 12 and set(f["shot"]) == {"S1", "S2"}
     assert set(f["source"]) == {"xray", "witness_plate"}
-    assert f["dr_m"].max() < 0.03 and f["dr_unc_m"].iloc[0] == pytest.approx(0.2e-3)
+    # Metres, not the file's millimetres: petal displacements of a few cm.
+    assert f["dr_m"].max() < 0.2 and f["dr_unc_m"].iloc[0] == pytest.approx(0.2e-3)
     assert f.loc[f["source"] == "witness_plate", "alpha_deg"].isna().all()
     assert "SYNTHETIC" in DATA.read_text().splitlines()[0]
 

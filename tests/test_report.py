@@ -5,6 +5,7 @@ known in advance)."""
 
 from __future__ import annotations
 
+import math
 import os
 import struct
 import types
@@ -167,8 +168,12 @@ def test_the_step_counts_shown_are_the_simulations_own():
     assert old.paper_steps == 189
     assert old_run.steps == again.summary["n_steps"]
     assert old_run.rejected == again.summary["n_rejected"]
-    # With the case's own largest step, every scheme is held to the same cap.
-    assert len({run.steps for _, run in fig9.capped}) == 1
+    # With the case's own largest step, every scheme is held to the same cap:
+    # the run's length over the cap, plus at most one step per phase restart.
+    cap_steps = math.ceil(2.25e-3 / 1e-4 - 1e-9)
+    for _, run in fig9.capped:
+        restarts = len(run.result.summary["events"])
+        assert cap_steps <= run.steps <= cap_steps + restarts, run.label
 
 
 # ---------------------------------------------------------------- the measuring logic

@@ -57,15 +57,16 @@ def test_presets_differ_where_the_paper_says(hvp_009):
 
 def test_spin_and_contact_change_the_run(hvp_009):
     # Both inputs do something (model.md §4.4, §7.3.1): the spinning petal
-    # leaves its plane, the hinge holds the aft end from sliding.
+    # leaves its plane, the frictionless contact lets the aft end slide.
     end = {"solver.end_time": "0.5 ms"}
     still = sabotsep.simulate("hvp_009", end)
     spun = sabotsep.simulate("hvp_009", {**end, "petal.spin": "300 rad/s"})
-    hinged = sabotsep.simulate("hvp_009", {**end, "models.contact": "hinge"})
-    assert still.error is None and spun.error is None and hinged.error is None
+    sliding = sabotsep.simulate("hvp_009", {**end, "models.contact": "frictionless"})
+    assert still.error is None and spun.error is None and sliding.error is None
     assert still.body("petal1")["Z_m"].abs().max() == 0.0
     assert spun.body("petal1")["Z_m"].abs().max() > 1e-5
-    assert hinged.body("petal1")["X_m"].iloc[-1] != still.body("petal1")["X_m"].iloc[-1]
+    # The default (symmetric) contact is the hinge; the frictionless one slides.
+    assert sliding.body("petal1")["X_m"].iloc[-1] != still.body("petal1")["X_m"].iloc[-1]
 
 
 def test_a_failed_integration_keeps_what_it_computed():

@@ -19,13 +19,20 @@ from sabotsep.view.scene import frame_rows
 
 pytestmark = pytest.mark.filterwarnings("ignore::sabotsep.case.CaseWarning")
 MAX_FRAMES = 24
+LITERAL_ON_ROD = {
+    "models.scoop_loading": "literal",
+    "models.reference_pressure": "gauge",
+    "models.contact": "frictionless",
+}
 
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
-    # The whole hvp_009 run: free flight from 4.32 m, petals pivoting on the rod.
+    # The whole hvp_009 run under the literal, gauge reading with the
+    # frictionless contact: free flight from 4.32 m with the petals still
+    # pivoting on the rod, so both channels show at once.
     out = tmp_path_factory.mktemp("view_page")
-    result = simulate("hvp_009")
+    result = simulate("hvp_009", LITERAL_ON_ROD)
     write_run(result, result.case, out)
     return out
 
@@ -128,5 +135,5 @@ def test_dotted_lines_mark_where_each_petal_enters_free_flight(scene, figure):
     assert len(lines) == 2 * len(scene.petals)  # in both 2-D plots
     for track in scene.petals:
         first = track.frame[track.frame["regime"] == "free_flight"]["x_m"].iloc[0]
-        assert 4.2 < first < 4.4  # hvp_009: 4.32 m, to the output spacing
+        assert 4.2 < first < 4.4  # this reading of hvp_009: 4.32 m, to the output spacing
         assert sum(shape.x0 == first for shape in lines) >= 2

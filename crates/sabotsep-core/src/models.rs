@@ -253,12 +253,25 @@ impl Attitude {
     /// Symmetric discard keeps a non-spinning petal in its plane of symmetry,
     /// so the 7 planar states are exact (model.md §4.5); asymmetric discard or
     /// a spinning package needs six degrees of freedom, carried as a
-    /// quaternion (the 3-1-3 angles are singular where every petal starts;
-    /// model.md §7.3.1).
+    /// quaternion (the 3-1-3 angles are singular at θ = 0, where every
+    /// petal starts in this project's rest frame — the paper's frame has
+    /// θ = 90° at rest; model.md §7.3.1, §8.9).
     pub fn default_for(discard: Discard, spin: f64) -> Self {
         match discard {
             Discard::Symmetric if spin == 0.0 => Attitude::Planar,
             _ => Attitude::Quaternion,
+        }
+    }
+}
+
+impl Contact {
+    /// The held contact by discard (model.md §4.4.1, §14.2): a grooved petal
+    /// on a grooved rod does not slide, so symmetric discard holds it at the
+    /// aft hinge; asymmetric discard has only the frictionless contact so far.
+    pub fn default_for(discard: Discard) -> Self {
+        match discard {
+            Discard::Symmetric => Contact::Hinge,
+            Discard::Asymmetric => Contact::Frictionless,
         }
     }
 }
@@ -295,8 +308,14 @@ pub struct SolverSet {
 }
 
 impl Preset {
-    /// The preset's flow models (paper §5; model.md §7.1).
+    /// The preset's flow models for symmetric discard (paper §5; model.md §7.1).
     pub fn models(self) -> ModelSet {
+        self.models_for(Discard::Symmetric)
+    }
+
+    /// The preset's flow models for a discard: the same readings, the
+    /// contact by [`Contact::default_for`] (model.md §7.1, §14.2).
+    pub fn models_for(self, discard: Discard) -> ModelSet {
         let shared = ModelSet {
             scoop_geometry: ScoopGeometry::Segments,
             detached_scoop: DetachedScoop::Linear,
@@ -306,13 +325,15 @@ impl Preset {
             pulse_factor: 1.0,
             underside_factor: 1.0,
             underside_choking: UndersideChoking::Never,
-            attached_corner: AttachedCorner::SonicPitot,
-            scoop_loading: ScoopLoading::Literal,
-            reference_pressure: ReferencePressure::Gauge,
+            // The readings the paper leaves open, chosen by physics
+            // (model.md §14.2), the same in both codes.
+            attached_corner: AttachedCorner::ScoopState,
+            scoop_loading: ScoopLoading::Cavity,
+            reference_pressure: ReferencePressure::Absolute,
             pulse_base: PulseBase::Corner,
             interaction: Interaction::Paper,
             pivot: Pivot::AftEnd,
-            contact: Contact::Frictionless,
+            contact: Contact::default_for(discard),
         };
         match self {
             Preset::Modified => shared,

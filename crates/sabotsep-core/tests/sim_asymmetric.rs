@@ -9,7 +9,7 @@ mod geometry_common;
 use nalgebra::Vector3;
 use sabotsep_core::dynamics::state::BodyState;
 use sabotsep_core::integrate::OdeSystem;
-use sabotsep_core::models::{Attitude, Choice, Controller, Discard, Preset, Propagate};
+use sabotsep_core::models::{Attitude, Choice, Contact, Controller, Discard, Preset, Propagate};
 use sabotsep_core::sim::asymmetric::{initial_state, AsymmetricSystem, Hold, PetalMode};
 use sabotsep_core::sim::spec::*;
 use sabotsep_core::sim::summary::{summarise, RodSummary};
@@ -107,6 +107,8 @@ fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
     let mut sym_spec = hvp_009("symmetric", 1e-6, 2.25e-3);
     sym_spec.solver.first_step = Some(2e-6);
     sym_spec.solver.max_step = Some(2e-6);
+    // The one contact both discards have (the symmetric default is the hinge).
+    sym_spec.models.contact = Some(Contact::Frictionless);
     let mut asym_spec = sym_spec.clone();
     asym_spec.simulation.discard = Discard::Asymmetric;
     let sym = run(&sym_spec);

@@ -4,7 +4,7 @@
 //! unsupported combinations are refused by name.
 
 use sabotsep_core::dynamics::{ContactModel, ContactSprings, EulerAngles313};
-use sabotsep_core::models::{Attitude, Choice, Contact, Discard};
+use sabotsep_core::models::{Attitude, Choice, Contact, Discard, ReferencePressure, ScoopLoading};
 use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
@@ -15,6 +15,13 @@ const HVP_009: &str = include_str!("data/hvp_009.json");
 fn spec(contact: &str, tol: f64, end_time: f64) -> ProblemSpec {
     let mut s: ProblemSpec = serde_json::from_str(HVP_009).expect("fixture parses");
     s.models.contact = Some(Contact::parse(contact).expect("a contact name"));
+    // The loading these tests were derived under: literal, gauge, where the
+    // hinge holds to 1.94 ms, past the 1 ms the springs are compared over.
+    // (Under cavity loading it releases at 0.92 ms and hands the petal to
+    // the frictionless contact, which the springs' axial hold does not
+    // follow; model.md §4.4.3.)
+    s.models.scoop_loading = Some(ScoopLoading::Literal);
+    s.models.reference_pressure = Some(ReferencePressure::Gauge);
     s.solver.rtol = tol;
     s.solver.atol = tol;
     s.solver.end_time = end_time;
@@ -186,5 +193,38 @@ fn contact_choices_are_refused_by_name() {
             "{field}: {expected}"
         ),
         other => panic!("expected an invalid-field error, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_petal_marked_on_the_rod_has_its_contact_on_the_rod() {
+    // Under cavity loading the free-flight switch puts the contact's normal
+    // force below zero at once: the petal must be released there, not carried
+    // as "on the rod" with its aft end lifting (model.md §7.3).
+    for contact in ["hinge", "frictionless"] {
+        let mut s = spec(contact, 1e-8, 2.25e-3);
+        s.models.scoop_loading = Some(ScoopLoading::Cavity);
+        s.models.reference_pressure = Some(ReferencePressure::Absolute);
+        let p = Problem::from_spec(&s).unwrap();
+        let tr = run(&p);
+        let (mut held, mut lifted) = (0, 0.0_f64);
+        for i in rows(&tr) {
+            let at = point_at(&p, &tr, i, &p.pivot);
+            let gap = at.y.hypot(at.z) - p.rod_radius;
+            if col(&tr, "on_rod", i) > 0.5 {
+                assert!(
+                    gap.abs() < 1e-8,
+                    "{contact}: gap {gap:e} m while on the rod"
+                );
+                held += 1;
+            } else {
+                lifted = lifted.max(gap);
+            }
+        }
+        assert!(
+            held > 10 && lifted > 1e-2,
+            "{contact}: {held} rows held, lifted {lifted}"
+        );
+        assert!(tr.events.iter().any(|e| e.name == "lift_off"), "{contact}");
     }
 }

@@ -17,6 +17,8 @@ fn problem(attitude: &str) -> Problem {
     // rkf78's estimate misses much of its global error without a step cap
     // (model.md §3.8); the cap keeps both forms' errors below the comparison's.
     spec.solver.max_step = Some(1e-4);
+    spec.solver.rtol = 1e-10;
+    spec.solver.atol = 1e-10;
     Problem::from_spec(&spec).expect("valid problem")
 }
 
@@ -136,11 +138,15 @@ fn planar_and_full_trajectories_agree() {
     let a = simulate(&problem("planar"));
     let b = simulate(&problem("quaternion"));
     assert!(a.error.is_none() && b.error.is_none());
-    // Both at rtol 1e-8 with different error norms (7 against 13 states):
+    // Both at rtol 1e-10 with different error norms (7 against 13 states):
     // the step sequences differ a little, the answers to the tolerance.
     for column in ["r_m", "dr_m", "alpha_deg", "vr_m_s", "X_m", "Y_m", "Z_m"] {
         let (x, y) = (last(&a.trajectory, column), last(&b.trajectory, column));
-        assert!((x - y).abs() <= 1e-7 * y.abs(), "{column}: {x} against {y}");
+        // (The out-of-plane Z is 0 in one form and round-off, ~1e-21 m, in the other.)
+        assert!(
+            (x - y).abs() <= 1e-7 * y.abs() + 1e-15,
+            "{column}: {x} against {y}"
+        );
     }
     let switch = |tr: &Trajectory| {
         tr.events

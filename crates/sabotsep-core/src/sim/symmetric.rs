@@ -509,6 +509,11 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
                         // (margin ≈ 0, model.md §7.4) and the first free one.
                         rec.sample(t, state, regime, on_rod)?;
                         regime = Regime::FreeFlight;
+                        // The loads change model at the switch: a hold whose
+                        // function the new loads put at or below zero lets go
+                        // here (its event could not fall through zero later).
+                        contact = settle_hold(p, regime, contact, t, &ye, &mut rec.log.events)?;
+                        on_rod = contact.is_some();
                     }
                     "lift_off" | "hinge_released" => {
                         let next = contact.and_then(next_hold);

@@ -58,7 +58,12 @@ pub fn hvp_009_json(interaction: &str) -> serde_json::Value {
             "scoop_geometry": "segments", "detached_scoop": "linear",
             "newtonian": "modified", "side_faces": "actual", "pulse": "zukoski",
             "pulse_factor": 1.0, "underside_factor": 1.0, "attitude": "quaternion",
-            "interaction": interaction
+            "interaction": interaction,
+            // The readings these tests were derived for (model.md §10.5: a
+            // frictionless aft contact; §14: the literal, gauge reading).
+            "contact": "frictionless", "attached_corner": "sonic_pitot",
+            "scoop_loading": "literal", "reference_pressure": "gauge",
+            "pulse_base": "corner"
         },
         "simulation": {"discard": "symmetric"}
     });
