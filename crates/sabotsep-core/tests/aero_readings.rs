@@ -130,6 +130,42 @@ fn hvp_009s_single_cone_turns_its_own_post_shock_stream() {
     assert!((pitot * sonic - 23.2).abs() < 0.1, "{}", pitot * sonic);
 }
 
+#[test]
+fn a_subsonic_post_shock_stream_reaches_the_corner_sonic() {
+    // Between the sonic and the maximum deflection the weak shock leaves
+    // the stream subsonic (M_s < 1): it keeps its total pressure and turns
+    // the corner from M = 1. Found here by bisection on the pitch with the
+    // θ-β-M relation written above.
+    let p = problem(ScoopGeometry::SingleCone);
+    let cone = &p.interaction_surfaces.scoop[0];
+    let theta = cone.strip.theta;
+    let m = p.flow.mach;
+    let d_max = p.flow.max_deflection();
+    // The deflection where the weak branch turns subsonic, then one beyond it.
+    let d_sonic = bisect(|d| weak_shock(m, d).1 - 1.0, 0.3 * d_max, d_max - 1e-9);
+    let d = 0.5 * (d_sonic + d_max);
+    let (p21, m_s) = weak_shock(m, d);
+    assert!(m_s < 1.0, "{m_s}");
+    // A cone of θ > π/2 pitched by α deflects the flow by π − θ + α (model.md §6.4.1).
+    let alpha = d - (PI - theta);
+    let (total, corner) = p
+        .interaction
+        .scoop_state_corner(cone, &p.flow, &Pitch::new(alpha))
+        .unwrap()
+        .expect("attached");
+    let want_total = p.flow.free.pressure * p21 / p_over_p0(m_s);
+    let m2 = bisect(|x| nu(x) - (PI - theta), 1.0 + 1e-12, 50.0);
+    assert!(
+        (total / want_total - 1.0).abs() < 1e-6,
+        "{total} vs {want_total}"
+    );
+    assert!(
+        (corner.mach - m2).abs() < 1e-6 * m2,
+        "{} vs {m2}",
+        corner.mach
+    );
+}
+
 // ------------------------------------------------------------- cavity loading
 
 /// −p ∫ n̂ dA and −p ∫ r × n̂ dA over a strip by the midpoint rule

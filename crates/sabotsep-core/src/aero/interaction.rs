@@ -338,7 +338,7 @@ impl InteractionModel {
     /// `attached_corner = "scoop_state"` (model.md §6.4.1): the supersonic
     /// stream behind the single cone's attached shock (M_s, p_s) turns the
     /// corner by π − θf itself. Returns its total pressure
-    /// p_s·(p0/p)(M_s) and the corner expansion from M_s; `None` when the
+    /// p_s·(p0/p)(M_s) and the corner expansion from max(M_s, 1); `None` when the
     /// cone is in expansion (δ ≤ 0, loaded at p∞, the sonic corner kept).
     pub fn scoop_state_corner(
         &self,
@@ -357,9 +357,11 @@ impl InteractionModel {
         let mach = shock.jump.mach2;
         let total =
             flow.free.pressure * shock.jump.p2_p1 * gas::stagnation_pressure_ratio(mach, gamma)?;
-        let corner = self
-            .underside
-            .expansion_from(mach, cone.strip.theta, gamma, flow.mach)?;
+        // Near detachment the weak shock leaves the stream subsonic; a
+        // subsonic stream reaches a convex corner sonic (model.md §6.4.1).
+        let corner =
+            self.underside
+                .expansion_from(mach.max(1.0), cone.strip.theta, gamma, flow.mach)?;
         Ok(Some((total, corner)))
     }
 }
