@@ -91,6 +91,27 @@ def test_every_reading_has_a_verdict_on_every_trend(small):
     assert set(trends["verdict"]) <= {"reproduced", "not reproduced", "not evaluated"}
 
 
+def test_the_trends_failing_under_the_default_are_its_own_verdicts(small):
+    trends = small.trends()
+    default = trends[trends["reading"] == "default"].set_index("trend")["verdict"]
+    failing = small.failing_under_default()
+    assert failing == [label for label, _ in rd.TRENDS if default[label] == "not reproduced"]
+    labels = {label for label, _ in rd.TRENDS}
+    assert set(rd.WHY_NOT) <= labels, "an explanation names no trend"
+
+
+def test_the_report_section_names_the_failing_trends(small, tmp_path):
+    from html import escape
+    from types import SimpleNamespace
+
+    from sabotsep.report.html import readings_html
+
+    page = readings_html(SimpleNamespace(readings=small), tmp_path)
+    assert " × ".join(k.replace("_", " ") for k in rd.CROSSED) in page
+    for label in small.failing_under_default():
+        assert escape(label) in page
+
+
 def test_the_cli_writes_the_three_files(tmp_path, monkeypatch, small):
     monkeypatch.setattr(rd, "readings", lambda case, only=None: small)
     out = tmp_path / "r"

@@ -20,7 +20,7 @@ from sabotsep.report.paper import (
     Run,
     Study,
 )
-from sabotsep.report.readings import TRENDS
+from sabotsep.report.readings import CROSSED, TRENDS, WHY_NOT
 
 INDEX = "index.html"
 CASES_DIR = "cases"
@@ -275,13 +275,29 @@ def readings_html(study: Study, out_dir: Path) -> str:
         classes,
         "readings-table",
     )
+    crossed = " × ".join(key.replace("_", " ") for key in CROSSED)
+    default = ", ".join(f"{k} = {v}" for k, v in found.default.choices.items())
+    failing = found.failing_under_default()
+    verdict = (
+        "Under the default reading every trend is reproduced."
+        if not failing
+        else "Under the default reading ("
+        + escape(default)
+        + ") these trends are not reproduced: "
+        + "; ".join(
+            f"<b>{escape(label)}</b> — {escape(WHY_NOT.get(label, 'see docs/model.md §14.2'))}"
+            for label in failing
+        )
+        + " (docs/model.md §14.2)."
+    )
     return (
         f"<h2 id='readings'>The paper's open readings, {escape(found.case)}</h2>"
         "<p>Each reading the paper leaves open is a named model choice (docs/model.md §14). "
         "The default reading, every alternative one at a time, and the cross product of "
-        "scoop loading × contact; each with the trends measured by "
+        f"{escape(crossed)}; each with the trends measured by "
         "the criteria of the claims above. Regenerate alone with "
         f"<code>sabotsep readings {escape(found.case)} --out DIR</code>.</p>"
+        f"<p>{verdict}</p>"
         + _figure(figure, "The spread of every reading around the default")
         + table
     )

@@ -22,6 +22,7 @@ import numpy as np
 
 from sabotsep.case import MODEL_CHOICES, Case, load_case
 from sabotsep.report.paper import (
+    NOT_REPRODUCED,
     SHOTS,
     Claim,
     Comparison,
@@ -48,6 +49,26 @@ TRENDS = (
     ("c: analytical α > code α", 3),
     ("Fig. 9: error control fewer steps than doubling/halving", 4),
 )
+
+
+# Why a trend can fail under the defaults (docs/model.md §14.2), shown with
+# the trends the default reading does not reproduce.
+WHY_NOT = {
+    "c: analytical α > code α": (
+        "under cavity loading the code loads the scoop at the pitot pressure as the "
+        "analytical model does (eq. 44), about the same aft pivot, so the two rotate "
+        "nearly alike; the code's underside, side faces and leeward faces add a little pitch"
+    ),
+    "Fig. 9: error control fewer steps than doubling/halving": (
+        "with the exact contact the motion is smooth and every scheme takes about ten "
+        "steps; the paper's step counts are those of the deck's stiff contact springs "
+        "(contact = springs), under which the claim holds"
+    ),
+    "b: modified α ≈ original α": (
+        "under the literal loading the two codes' scoops carry different attached-shock "
+        "moments; the cavity loading, a uniform pressure, depends only on their shared edges"
+    ),
+}
 
 
 @dataclass(frozen=True)
@@ -146,6 +167,12 @@ class ReadingsStudy:
     @property
     def default(self) -> ReadingRun:
         return self.runs[0]
+
+    def failing_under_default(self) -> list[str]:
+        """The trends (their labels) the default reading does not reproduce."""
+        return [
+            label for label, index in TRENDS if self.default.claims[index].verdict == NOT_REPRODUCED
+        ]
 
     def table(self) -> Any:
         import pandas as pd
