@@ -140,10 +140,16 @@ def test_plate_figure_renders(browser, page):
 
 @pytest.fixture(scope="module")
 def full_page(tmp_path_factory):
-    """The whole hvp_009 run (free flight from 4.32 m while the petals still
+    """The whole hvp_009 run under the literal, gauge reading with the
+    frictionless contact (free flight from 4.32 m while the petals still
     pivot on the rod), plotly.js in its own file beside the page."""
     out = tmp_path_factory.mktemp("view_browser_full")
-    result = simulate("hvp_009")
+    on_rod = {
+        "models.scoop_loading": "literal",
+        "models.reference_pressure": "gauge",
+        "models.contact": "frictionless",
+    }
+    result = simulate("hvp_009", on_rod)
     write_run(result, result.case, out)
     write_view(out, [4.5], max_frames=30, phi_steps=4, plotly="directory")
     return out / "view.html", load_scene(out)
