@@ -34,6 +34,31 @@ def test_the_readings_are_the_default_each_alternative_and_the_cross_product():
         assert want in keys, f"cross product {values} is missing"
 
 
+def test_every_open_choice_of_the_core_is_studied_and_the_issues_three_are_crossed():
+    assert set(rd.OPEN_CHOICES) == {
+        "attached_corner",
+        "scoop_loading",
+        "contact",
+        "reference_pressure",
+        "pulse_base",
+    }
+    assert rd.CROSSED == ("scoop_loading", "contact", "reference_pressure")
+    names = rd.choice_names()
+    assert names["reference_pressure"] == ["gauge", "absolute"]
+    assert names["pulse_base"] == ["corner", "stagnation"]
+    default = rd.default_reading(load_case("hvp_009"))
+    found = rd.readings_of(default)
+    crossed = 1
+    for key in rd.CROSSED:
+        crossed *= len(names[key])
+    alone = sum(len(names[k]) - 1 for k in rd.OPEN_CHOICES)
+    # The default and the one-at-a-time alternatives are members of the cross
+    # product unless they change a choice outside it.
+    outside = sum(len(names[k]) - 1 for k in rd.OPEN_CHOICES if k not in rd.CROSSED)
+    assert len(found) == crossed + outside
+    assert alone >= outside
+
+
 @pytest.fixture(scope="module")
 def small():
     default = rd.default_reading(load_case("hvp_009"))
@@ -64,6 +89,27 @@ def test_every_reading_has_a_verdict_on_every_trend(small):
     trends = small.trends()
     assert len(trends) == len(small.runs) * len(rd.TRENDS)
     assert set(trends["verdict"]) <= {"reproduced", "not reproduced", "not evaluated"}
+
+
+def test_the_trends_failing_under_the_default_are_its_own_verdicts(small):
+    trends = small.trends()
+    default = trends[trends["reading"] == "default"].set_index("trend")["verdict"]
+    failing = small.failing_under_default()
+    assert failing == [label for label, _ in rd.TRENDS if default[label] == "not reproduced"]
+    labels = {label for label, _ in rd.TRENDS}
+    assert set(rd.WHY_NOT) <= labels, "an explanation names no trend"
+
+
+def test_the_report_section_names_the_failing_trends(small, tmp_path):
+    from html import escape
+    from types import SimpleNamespace
+
+    from sabotsep.report.html import readings_html
+
+    page = readings_html(SimpleNamespace(readings=small), tmp_path)
+    assert " × ".join(k.replace("_", " ") for k in rd.CROSSED) in page
+    for label in small.failing_under_default():
+        assert escape(label) in page
 
 
 def test_the_cli_writes_the_three_files(tmp_path, monkeypatch, small):

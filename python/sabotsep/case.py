@@ -881,6 +881,22 @@ class Models(_Section):
             "§6.4.1); unset: the preset's."
         ),
     )
+    reference_pressure: Annotated[str, _choice("models.reference_pressure")] | None = Field(
+        default=None,
+        description=(
+            "Pressure the interaction-region loads are referred to: 'gauge' (p − p∞ everywhere) or "
+            "'absolute' (outer surface and base at their own leeward levels, docs/model.md "
+            "§6.4.4); unset: the preset's."
+        ),
+    )
+    pulse_base: Annotated[str, _choice("models.pulse_base")] | None = Field(
+        default=None,
+        description=(
+            "Level the underside pressure pulse is scaled on: 'corner' (P2 behind the corner) or "
+            "'stagnation' (the underside stream's pitot level, docs/model.md §6.3.3); unset: the "
+            "preset's."
+        ),
+    )
     # unset, the attitude form follows the discard (the core's rule)
     attitude: Annotated[str, _choice("models.attitude")] | None = Field(
         default=None,
@@ -908,7 +924,7 @@ class Models(_Section):
         default=None,
         description=(
             "How the petal is held on the rod: 'frictionless', 'hinge' or 'springs' "
-            "(docs/model.md §4.4); unset: the preset's."
+            "(docs/model.md §4.4); unset: hinge for symmetric discard, frictionless for asymmetric (§14.2)."
         ),
     )
 
