@@ -293,15 +293,11 @@ class Freestream(_Section):
         if self.temperature is not None:
             return to_si(self.temperature, "temperature")
         r_gas = to_si(self.gas_constant, "specific gas constant")
-        return _core.freestream_temperature(
-            self.pressure_si(), r_gas, self.density_si()
-        )
+        return _core.freestream_temperature(self.pressure_si(), r_gas, self.density_si())
 
     def derived_speed_of_sound_si(self) -> float:
         """a = sqrt(γ p / ρ) (perfect gas, §8.3)."""
-        return _core.freestream_speed_of_sound(
-            self.gamma, self.pressure_si(), self.density_si()
-        )
+        return _core.freestream_speed_of_sound(self.gamma, self.pressure_si(), self.density_si())
 
     def speed_of_sound_si(self) -> float:
         if self.speed_of_sound is not None:
@@ -682,6 +678,7 @@ def tableau_names() -> tuple[str, ...]:
     """The core's built-in tables (sabotsep.integrate.tableaus()), loaded
     when a case names a method (loading checks every table's order conditions)."""
     return tuple(t.key for t in _core.builtin_tableaus())
+
 
 DEFAULT_END_TIME = "2.25 ms"  # Table 1 deck line 4 (inferred)
 
