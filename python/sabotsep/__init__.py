@@ -20,6 +20,9 @@ if TYPE_CHECKING:
     from sabotsep.case import Case, CaseError, list_cases, load_case
     from sabotsep.report.readings import readings
     from sabotsep.simulation import ProblemError, simulate
+    from sabotsep.study.api import montecarlo, sweep
+    from sabotsep.study.paths import StudyError
+    from sabotsep.study.result import StudyFailed, StudyResult
 
 # public name -> the module that defines it
 _LAZY = {
@@ -31,6 +34,11 @@ _LAZY = {
     "ProblemError": "sabotsep.simulation",
     "simulate": "sabotsep.simulation",
     "readings": "sabotsep.report.readings",
+    "sweep": "sabotsep.study.api",
+    "montecarlo": "sabotsep.study.api",
+    "StudyError": "sabotsep.study.paths",
+    "StudyFailed": "sabotsep.study.result",
+    "StudyResult": "sabotsep.study.result",
 }
 
 
@@ -74,10 +82,15 @@ __all__ = [
     "CaseError",
     "DetachedShockError",
     "ProblemError",
+    "StudyError",
+    "StudyFailed",
+    "StudyResult",
     "__version__",
     "analytic",
     "list_cases",
     "load_case",
+    "montecarlo",
     "readings",
     "simulate",
+    "sweep",
 ]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import logging
 import sys
 import warnings
@@ -13,6 +14,7 @@ from typing import Any
 
 from sabotsep import __version__
 from sabotsep.case import Case, CaseError, CaseWarning, list_cases, load_case
+from sabotsep.extras import MissingExtra
 from sabotsep.files import OutputError, OutputFolder, OutputRefused
 from sabotsep.results import SimulationResult
 
@@ -635,10 +637,6 @@ def _study_executor(args: argparse.Namespace) -> Any:
     )
 
 
-class StudyFailed(RuntimeError):
-    """Every run of a study failed: nothing to make statistics of."""
-
-
 class StudyStopped(Exception):
     """Ctrl-C during a study: its finished chunks are on disk."""
 
@@ -649,116 +647,89 @@ class StudyStopped(Exception):
         )
 
 
-def _run_and_write(
-    study: Any,
-    args: argparse.Namespace,
-    table: str,
-    extra_stations: list[float] | None = None,
-    then: Callable[[Any], None] | None = None,
-) -> Any:
-    """Run the study and write its table (and `then(frame)`'s files) into
-    --out. Everything is checked before the folder is touched: the rows (by
-    the case layer), the folder policy, the scheduler."""
-    from sabotsep.files import replacing
-    from sabotsep.study.run import run_study
+def _study_arguments(args: argparse.Namespace) -> dict[str, Any]:
+    """What sweep and montecarlo share: where the study runs and is written.
+    The executor is made by the study function once the folder is checked."""
+    from sabotsep.files import COMMAND_LINE
 
-    if args.stations:
-        study.stations_m = list(args.stations)
-    study.stations_m += [x for x in extra_stations or [] if x not in study.stations_m]
-    study.patcher.validate(study.rows)
-    folder = output_folder(args, args.out, args.command)
-    folder.check()
-    executor = _study_executor(args)
+    return {
+        "stations": args.stations,
+        "chunk": args.chunk,
+        "out": args.out,
+        "overwrite": args.force,
+        "resume": args.resume,
+        "progress": getattr(args, "quiet", 0) == 0,
+        "executor": lambda: _study_executor(args),
+        "options": COMMAND_LINE,
+    }
+
+
+def _run_study_command(run: Callable[[], Any], args: argparse.Namespace) -> Any:
+    """Run the study function and say what it wrote (`sabotsep.study.api`)."""
+    from sabotsep.study.result import TABLES, StudyFailed
+
     try:
-        with folder:
-            try:
-                frame = run_study(study, args.out, executor, resume=args.resume)
-            except KeyboardInterrupt:
-                raise StudyStopped(args.out) from None
-            with replacing(args.out / f"{table}.parquet") as tmp:
-                frame.to_parquet(tmp, index=False)
-            with replacing(args.out / f"{table}.csv") as tmp:
-                frame.to_csv(tmp, index=False)
-            failed = int(frame["error"].notna().sum())
-            print(
-                f"{len(frame)} runs ({failed} failed) written to {args.out / table}.parquet, .csv"
-            )
-            if failed:
-                first = frame["error"].dropna().iloc[0]
-                log.warning(f"{failed} of {len(frame)} runs failed; the first: {first}")
-            if failed == len(frame):
-                raise StudyFailed(f"every run of the study failed; the first: {first}")
-            if then is not None:
-                then(frame)
-    finally:
-        executor.close()
-    return frame
+        result = run()
+    except KeyboardInterrupt:
+        raise StudyStopped(args.out) from None
+    except StudyFailed as err:
+        _say_table(err.result, args.out / TABLES[err.result.kind])
+        raise
+    _say_table(result, args.out / TABLES[result.kind])
+    return result
+
+
+def _say_table(result: Any, table: Path) -> None:
+    print(f"{len(result.table)} runs ({result.failed} failed) written to {table}.parquet, .csv")
 
 
 def command_sweep(args: argparse.Namespace) -> int:
-    from sabotsep.study.designs import grid_design, lhs_design, parse_vary
-    from sabotsep.study.paths import CasePatcher
-    from sabotsep.study.run import Study
+    from sabotsep.study.api import sweep
 
-    patcher = CasePatcher(prepare_case(args))
-    axes = [parse_vary(item, patcher) for item in args.vary]
-    if args.design == "lhs":
-        if args.samples is None:
-            raise UsageError("--design lhs needs --samples N")
-        rows = lhs_design(axes, args.samples, args.seed)
-    else:
-        if args.samples is not None:
-            raise UsageError("--samples is for --design lhs; a grid's size is its --vary counts")
-        rows = grid_design(axes)
-    extra = {"design": args.design, "seed": args.seed}
-    study = Study("sweep", patcher, rows, chunk_size=args.chunk, extra=extra)
-    _run_and_write(study, args, "results")
+    if args.design == "lhs" and args.samples is None:
+        raise UsageError("--design lhs needs --samples N")
+    if args.design == "grid" and args.samples is not None:
+        raise UsageError("--samples is for --design lhs; a grid's size is its --vary counts")
+    case = prepare_case(args)
+    _run_study_command(
+        lambda: sweep(
+            case,
+            args.vary,
+            design=args.design,
+            samples=args.samples,
+            seed=args.seed,
+            **_study_arguments(args),
+        ),
+        args,
+    )
     return EXIT_OK
 
 
 def command_montecarlo(args: argparse.Namespace) -> int:
-    import json
+    from sabotsep.study.api import montecarlo
+    from sabotsep.study.result import CONVERGENCE_PNG, STATISTICS_JSON
 
-    from sabotsep.files import write_text
-    from sabotsep.study import montecarlo as mc
-    from sabotsep.study.paths import CasePatcher
-    from sabotsep.study.plates import write_plates
-    from sabotsep.study.plots import plot_convergence
-    from sabotsep.study.run import Study
-    from sabotsep.study.stats import statistics
-
-    plates = list(args.plates)
     case = prepare_case(args)
-    perturbations = (
-        mc.load_perturbations(args.perturb)
-        if args.perturb
-        else mc.default_perturbations(case.petal.petal_count(), args.discard)
+    _run_study_command(
+        lambda: montecarlo(
+            case,
+            args.perturb,
+            samples=args.samples,
+            seed=args.seed,
+            discard=args.discard,
+            plates=list(args.plates),
+            **_study_arguments(args),
+        ),
+        args,
     )
-    patcher = CasePatcher(mc.monte_carlo_case(case, args.discard))
-    rows = mc.sample_rows(perturbations, patcher, args.seed, args.samples)
-    extra = {
-        "seed": args.seed,
-        "perturbations": [[p.path, p.distribution, p.params] for p in perturbations],
-    }
-    study = Study("montecarlo", patcher, rows, chunk_size=args.chunk, extra=extra)
-
-    def write_statistics(frame: Any) -> None:
-        stats = statistics(frame, study.inputs)
-        if plates:
-            stats["plates"] = write_plates(frame, plates, args.out)
-        write_text(args.out / "statistics.json", json.dumps(stats, indent=1))
-        plot_convergence(frame, args.out / "convergence.png")
-        print(f"statistics in {args.out / 'statistics.json'}, convergence plot convergence.png")
-        for label, plate in stats.get("plates", {}).items():
-            print(f"plate at {label}: " + (plate.get("png") or "too few crossings for a picture"))
-
-    _run_and_write(study, args, "samples", plates, then=write_statistics)
+    print(f"statistics in {args.out / STATISTICS_JSON}, convergence plot {CONVERGENCE_PNG}")
+    plates = json.loads((args.out / STATISTICS_JSON).read_text(encoding="utf-8")).get("plates", {})
+    for label, plate in plates.items():
+        print(f"plate at {label}: " + (plate.get("png") or "too few crossings for a picture"))
     return EXIT_OK
 
 
 def command_plot(args: argparse.Namespace) -> int:
-    import json
-
     import pandas as pd
 
     from sabotsep.study.plots import plot_xy
@@ -880,7 +851,7 @@ def main(argv: list[str] | None = None) -> int:
         warnings.showwarning = _warn_once(set())
         try:
             return COMMANDS[args.command](args)
-        except (CaseError, UsageError, OutputRefused, ValueError) as err:
+        except (CaseError, UsageError, OutputRefused, ValueError, MissingExtra) as err:
             log.error(str(err))
             return EXIT_BAD_INPUT
         except OutputError as err:  # a full disk, a read-only folder: one line

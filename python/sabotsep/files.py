@@ -32,6 +32,7 @@ import tempfile
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -146,6 +147,20 @@ def write_text(path: str | Path, text: str) -> Path:
 
 # ------------------------------------------------------------- output folders
 
+
+@dataclass(frozen=True)
+class FolderOptions:
+    """How messages about an output folder name the options that settle it:
+    the command line's flags, or the Python functions' arguments."""
+
+    out: str = "--out"
+    force: str = "--force"
+    resume: str = "--resume"
+
+
+COMMAND_LINE = FolderOptions()
+PYTHON = FolderOptions(out="out folder", force="overwrite=True", resume="resume=True")
+
 _active: dict[Path, OutputFolder] = {}
 
 
@@ -172,14 +187,16 @@ class OutputFolder:
         command: str,
         force: bool = False,
         resume: bool = False,
-        option: str = "--out",
+        option: str | None = None,
         adds: tuple[str, ...] = (),
+        options: FolderOptions = COMMAND_LINE,
     ) -> None:
         self.given = Path(path)
         self.path = Path(path).resolve()
         self.command = command
         self.force, self.resume = force, resume
-        self.option = option
+        self.option = option if option is not None else options.out
+        self.options = options
         self.adds = adds
         self.entries: dict[str, str] = {}
         self._fd: int | None = None
@@ -242,10 +259,11 @@ class OutputFolder:
         if not present or self.resume or self.force:
             return
         shown = ", ".join(sorted(present)[:3]) + (", ..." if len(present) > 3 else "")
-        resume = ", --resume to continue a stopped study" if MANIFEST_STUDY in present else ""
+        o = self.options
+        resume = f", {o.resume} to continue a stopped study" if MANIFEST_STUDY in present else ""
         raise OutputRefused(
             f"{self.option} {self.given}: holds {len(present)} file(s) already ({shown}); "
-            f"pass --force to replace what the previous command wrote there{resume}, "
+            f"pass {o.force} to replace what the previous command wrote there{resume}, "
             "or choose another folder"
         )
 

@@ -121,8 +121,9 @@ class DaskExecutor:
         connect_timeout: float = 10.0,
         scheduler_file: str | None = None,
     ) -> None:
-        from distributed import Client
+        from sabotsep.extras import require
 
+        Client = require("distributed").Client
         if isinstance(address, Client):
             self.client = address
         else:

@@ -150,16 +150,24 @@ def load_perturbations(path: str | Path) -> list[Perturbation]:
     except ValueError as err:
         raise StudyError(f"--perturb {path}: cannot read: {err}") from None
     items = data if isinstance(data, list) else data.get("perturb")
-    if not isinstance(items, list) or not items:
-        raise StudyError(f"--perturb {path}: expected a non-empty list 'perturb'")
+    return parse_perturbations(items, f"--perturb {path}")
+
+
+def parse_perturbations(items: Any, where: str = "perturb") -> list[Perturbation]:
+    """Perturbations from a list of {path, distribution, parameters...}
+    mappings (the entries of a perturbation file); Perturbations pass as they are."""
+    if not isinstance(items, list | tuple) or not items:
+        raise StudyError(f"{where}: expected a non-empty list 'perturb'")
     out = []
     for n, item in enumerate(items):
+        if isinstance(item, Perturbation):
+            item = {"path": item.path, "distribution": item.distribution, **item.params}
         if not isinstance(item, dict) or "path" not in item or "distribution" not in item:
-            raise StudyError(f"--perturb {path}: entry {n}: expected path and distribution")
+            raise StudyError(f"{where}: entry {n}: expected path and distribution")
         params = {k: v for k, v in item.items() if k not in ("path", "distribution")}
         if item["distribution"] not in DISTRIBUTIONS:
             raise StudyError(
-                f"--perturb {path}: entry {n}: distribution {item['distribution']!r}: "
+                f"{where}: entry {n}: distribution {item['distribution']!r}: "
                 f"expected one of {', '.join(DISTRIBUTIONS)}"
             )
         out.append(Perturbation(canonical(item["path"]), item["distribution"], params))

@@ -6,21 +6,19 @@ points and rod jump at a downrange station (the core's per-station `rod_y_m`,
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from sabotsep.study.stations import station_column
 from sabotsep.view.plates import (
     SIGMA_LEVELS,
     dispersion_ellipse,
     distance_label,
     write_dispersion_png,
 )
-
-_COLUMN = re.compile(r"^(rod|petal\d+)_([yz])_m@(.+)m$")
 
 
 def plate_points(frame: pd.DataFrame, distance_m: float) -> dict[str, np.ndarray]:
@@ -30,9 +28,9 @@ def plate_points(frame: pd.DataFrame, distance_m: float) -> dict[str, np.ndarray
     ok = frame[frame["error"].isna()] if "error" in frame else frame
     found: dict[str, dict[str, str]] = {}
     for name in frame.columns:
-        m = _COLUMN.match(str(name))
-        if m and float(m.group(3)) == distance_m:
-            found.setdefault(m.group(1), {})[m.group(2)] = name
+        c = station_column(str(name))
+        if c and c.body and c.name in ("y", "z") and c.distance_m == distance_m:
+            found.setdefault(c.body, {})[c.name] = name
     bodies = sorted((b for b in found if b != "rod"), key=lambda b: int(b[5:]))
     bodies += ["rod"] if "rod" in found else []
     out = {}
@@ -68,20 +66,34 @@ def group_statistics(points: np.ndarray) -> dict[str, Any]:
     return out
 
 
-def write_plate(frame: pd.DataFrame, distance_m: float, directory: Path) -> dict[str, Any]:
-    """The plate's statistics; the scatter in DIR/plate_<distance>_dispersion.png
-    (bodies with fewer than 3 crossing points are left out of the picture)."""
+def plate_statistics(frame: pd.DataFrame, distance_m: float) -> dict[str, Any]:
+    """The plate's statistics: each body's count, mean, covariance and ellipses."""
     points = plate_points(frame, distance_m)
-    entry: dict[str, Any] = {
+    return {
         "distance_m": distance_m,
         "bodies": {body: group_statistics(p) for body, p in points.items()},
     }
-    shown = {b: p for b, p in points.items() if len(p) >= 3}
-    if shown:
-        path = directory / f"plate_{distance_label(distance_m)}_dispersion.png"
-        petals = {b: p for b, p in shown.items() if b != "rod"}
-        write_dispersion_png(petals, shown.get("rod"), distance_m, path)
-        entry["png"] = path.name
+
+
+def write_plate_picture(frame: pd.DataFrame, distance_m: float, directory: Path) -> str | None:
+    """The scatter in DIR/plate_<distance>_dispersion.png, its file name (None
+    when no body has the 3 crossing points a picture needs)."""
+    shown = {b: p for b, p in plate_points(frame, distance_m).items() if len(p) >= 3}
+    if not shown:
+        return None
+    path = directory / f"plate_{distance_label(distance_m)}_dispersion.png"
+    petals = {b: p for b, p in shown.items() if b != "rod"}
+    write_dispersion_png(petals, shown.get("rod"), distance_m, path)
+    return path.name
+
+
+def write_plate(frame: pd.DataFrame, distance_m: float, directory: Path) -> dict[str, Any]:
+    """The plate's statistics and, as "png", its picture's file name (bodies
+    with fewer than 3 crossing points are left out of the picture)."""
+    entry = plate_statistics(frame, distance_m)
+    png = write_plate_picture(frame, distance_m, directory)
+    if png is not None:
+        entry["png"] = png
     return entry
 
 

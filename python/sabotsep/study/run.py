@@ -1,23 +1,21 @@
 """Running a study: the design's rows → problem JSON in chunks → an executor
-→ the chunk store, with a progress line; then the assembled table."""
+→ the chunk store (a folder or memory), with a progress bar; then the assembled table."""
 
 from __future__ import annotations
 
 import hashlib
 import json
-import sys
-import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from sabotsep.study.executors import Columns, ThreadExecutor
 from sabotsep.study.paths import CasePatcher, StudyError
-from sabotsep.study.store import ChunkStore
+from sabotsep.study.store import ChunkStore, MemoryStore
 
 DEFAULT_STATIONS_M = (1.0, 2.0, 4.0)
 DEFAULT_CHUNK = 64
@@ -92,53 +90,31 @@ class Study:
         return frame
 
 
-class Progress:
-    """One status line: done, failed, rate, time left."""
-
-    def __init__(self, total: int, done: int, stream: TextIO | None = None) -> None:
-        self.total, self.done, self.failed = total, done, 0
-        self.start_done = done
-        self.start = time.perf_counter()
-        self.stream = stream if stream is not None else sys.stderr
-        self.live = self.stream.isatty()
-
-    def update(self, runs: int, failed: int) -> None:
-        self.done += runs
-        self.failed += failed
-        if self.live:
-            self.stream.write("\r" + self.line())
-            self.stream.flush()
-
-    def line(self) -> str:
-        seconds = max(time.perf_counter() - self.start, 1e-9)
-        rate = (self.done - self.start_done) / seconds
-        left = (self.total - self.done) / rate if rate > 0 else float("inf")
-        return (
-            f"{self.done}/{self.total} runs, {self.failed} failed, "
-            f"{rate:.1f} runs/s, {left:.0f} s left"
-        )
-
-    def close(self) -> None:
-        self.stream.write(("\r" if self.live else "") + self.line() + "\n")
-
-
 def run_study(
     study: Study,
-    out: str | Path,
+    out: str | Path | None,
     executor: Any = None,
     resume: bool = False,
     stop_after_chunks: int | None = None,
-    progress: TextIO | None = None,
+    progress: bool = False,
+    store: ChunkStore | MemoryStore | None = None,
 ) -> pd.DataFrame:
     """Run the study's missing chunks, store each as it completes, and return
-    the whole table (one row per run, in run order). `stop_after_chunks`
-    stops after that many new chunks (to test --resume)."""
+    the whole table (one row per run, in run order). `out=None` keeps the
+    chunks in memory; `store` is an opened store instead (its folder policy
+    settled by the caller). `progress` shows a bar (sabotsep.progress).
+    `stop_after_chunks` stops after that many new chunks (to test --resume)."""
+    from sabotsep.progress import progress_bar
+
     study.patcher.validate(study.rows)
-    store = ChunkStore(out, study.definition(), resume)
+    if store is None:
+        store = MemoryStore() if out is None else ChunkStore(out, study.definition(), resume)
     executor = executor if executor is not None else ThreadExecutor()
     done = store.done()
     todo = [c for c in range(study.n_chunks) if c not in done]
-    bar = Progress(len(study.rows), sum(len(study.chunk_rows(c)) for c in done), progress)
+    initial = sum(len(study.chunk_rows(c)) for c in done)
+    bar = progress_bar(len(study.rows), study.kind, progress, initial=initial)
+    failed = 0
     written = 0
 
     def chunks() -> Iterator[tuple[int, list[str]]]:
@@ -146,11 +122,13 @@ def run_study(
             yield cid, study.problems(cid)
 
     def on_done(cid: int, columns: Columns) -> None:
-        nonlocal written
+        nonlocal written, failed
         frame = study.frame(cid, columns)
         store.write(cid, frame)
         written += 1
-        bar.update(len(frame), int(frame["error"].notna().sum()))
+        failed += int(frame["error"].notna().sum())
+        bar.set_postfix(failed=failed, refresh=False)
+        bar.update(len(frame))
         if stop_after_chunks is not None and written >= stop_after_chunks:
             raise StudyInterrupted(f"stopped after {written} chunks")
 

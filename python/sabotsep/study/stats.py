@@ -11,6 +11,7 @@ of each input with each output (monotone, not only linear, dependence).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -93,15 +94,22 @@ def sensitivity(frame: pd.DataFrame, inputs: list[str], output: str) -> list[dic
     return sorted(ranking, key=lambda r: -abs(r["spearman_rho"]))
 
 
-def statistics(frame: pd.DataFrame, inputs: list[str]) -> dict[str, Any]:
+def statistics(
+    frame: pd.DataFrame, inputs: list[str], done: Callable[[str], None] | None = None
+) -> dict[str, Any]:
+    """Moments, intervals and sensitivity of each summary output over the
+    finished runs; `done(output)` after each (a progress bar's step)."""
     ok = frame[frame["error"].isna()] if "error" in frame else frame
+    outputs = {}
+    for name in (n for n in OUTPUTS if n in ok):
+        outputs[name] = describe(ok[name].to_numpy()) | {
+            "sensitivity": sensitivity(ok, inputs, name)
+        }
+        if done is not None:
+            done(name)
     return {
         "samples": int(len(frame)),
         "failed": int(len(frame) - len(ok)),
         "confidence_level": LEVEL,
-        "outputs": {
-            name: describe(ok[name].to_numpy()) | {"sensitivity": sensitivity(ok, inputs, name)}
-            for name in OUTPUTS
-            if name in ok
-        },
+        "outputs": outputs,
     }

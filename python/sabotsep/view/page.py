@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sabotsep.extras import require
 from sabotsep.files import write_text
 from sabotsep.view.plates import (
     CONTACT_COLOUR,
@@ -418,6 +419,7 @@ def write_view(
     `plotly`: "inline" puts plotly.js in the page (opens offline, ~5 MB);
     "directory" writes plotly.min.js beside it once and links it."""
     check_plotly_mode(plotly)
+    require("plotly")  # refused before any work when the [view] extra is missing
     out = Path(result_dir)
     scene = load_scene(out)
     figures = [(SCENE_DIV, scene_figure(scene, max_frames, phi_steps))]

@@ -1,0 +1,315 @@
+"""Studies from Python: `sabotsep.sweep()` and `sabotsep.montecarlo()`.
+
+Each builds a study (the design's rows of one case), runs it through the
+study runner (`run_study`) on the chosen executor and returns a
+`StudyResult`. In memory by default; with `out=` the chunks go to that folder
+as they finish, and the folder ends as `sabotsep sweep`/`montecarlo --out`
+leaves it (the command line calls these functions). Running the same call
+again with the same `out` continues a stopped study, or returns a finished
+one without running it again (`resume=True`, the default).
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pint
+
+from sabotsep.case import Case, load_case
+from sabotsep.files import PYTHON, FolderOptions, OutputFolder
+from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, parse_vary
+from sabotsep.study.paths import CasePatcher, StudyError, canonical
+from sabotsep.study.result import StudyFailed, StudyResult, StudyWarning
+from sabotsep.study.run import DEFAULT_CHUNK, DEFAULT_STATIONS_M, Study, run_study
+from sabotsep.study.store import ChunkStore
+
+Vary = str | Sequence[str] | Mapping[str, Any]
+Distances = Sequence[float | str] | None
+
+
+def sweep(
+    case: Case | str | Path,
+    vary: Vary,
+    *,
+    design: str = "grid",
+    samples: int | None = None,
+    seed: int = 0,
+    overrides: Mapping[str, Any] | None = None,
+    stations: Distances = None,
+    chunk: int = DEFAULT_CHUNK,
+    client: Any = None,
+    workers: int | None = None,
+    threads: int | None = None,
+    out: str | Path | None = None,
+    overwrite: bool = False,
+    resume: bool = True,
+    progress: bool = True,
+    executor: Any = None,
+    options: FolderOptions = PYTHON,
+) -> StudyResult:
+    """Run a case over a design of field values.
+
+    `vary`: each field and its values, as a mapping ``{"freestream.pressure":
+    "370 torr:500 torr:5", "initial.pitch_rate": [0, 100, 200]}`` (a grid
+    ``start:stop:count`` with units allowed on the ends, a list ``"a,b,c"``,
+    or a sequence of numbers in the case's unit of the field or quantities),
+    or ``"PATH=SPEC"`` strings as ``--vary`` takes them. `design`: "grid"
+    (every combination) or "lhs" (a Latin hypercube of `samples` points over
+    each field's range, seeded by `seed`). `case`: a Case, a built-in name or
+    a case file (`overrides` applied as `simulate` applies them).
+    `stations`: downrange distances of the per-station outputs (metres or
+    lengths with a unit, "3 m"; default 1, 2, 4 m). Where it runs: the
+    core's threads (`threads`, default all cores), `workers` local
+    processes, or a Dask cluster (`client`: a distributed.Client or a
+    scheduler address; needs the [cluster] extra). `out`, `overwrite`,
+    `resume`: the folder it is written to (see the module); `progress`: a
+    progress bar (terminal or notebook). Bad input raises StudyError (a
+    ValueError) before anything runs; a study of which every run failed
+    raises StudyFailed. `executor`: instead of client/workers/threads, a
+    function returning an executor of `sabotsep.study.executors` (closed
+    after the study); `options`: how folder messages name the options."""
+    if chunk < 1:
+        raise StudyError(f"chunk = {chunk}: expected at least 1 run per chunk")
+    resolved = _case(case, overrides)
+    patcher = CasePatcher(resolved)
+    axes = _axes(vary, patcher)
+    if design == "lhs":
+        if samples is None:
+            raise StudyError("design='lhs' needs samples=N (the points of the hypercube)")
+        rows = lhs_design(axes, samples, seed)
+    elif design == "grid":
+        if samples is not None:
+            raise StudyError("samples is for design='lhs'; a grid's size is its values' counts")
+        rows = grid_design(axes)
+    else:
+        raise StudyError(f"design {design!r}: expected 'grid' or 'lhs'")
+    extra = {"design": design, "seed": seed}
+    study = Study("sweep", patcher, rows, _stations(stations), chunk, extra)
+    return _execute(
+        study,
+        [],
+        out,
+        overwrite,
+        resume,
+        progress,
+        _executor(executor, client, workers, threads),
+        options,
+    )
+
+
+def montecarlo(
+    case: Case | str | Path,
+    perturb: str | Path | Sequence[Any] | None = None,
+    *,
+    samples: int,
+    seed: int,
+    discard: str = "asymmetric",
+    plates: Distances = (),
+    overrides: Mapping[str, Any] | None = None,
+    stations: Distances = None,
+    chunk: int = DEFAULT_CHUNK,
+    client: Any = None,
+    workers: int | None = None,
+    threads: int | None = None,
+    out: str | Path | None = None,
+    overwrite: bool = False,
+    resume: bool = True,
+    progress: bool = True,
+    executor: Any = None,
+    options: FolderOptions = PYTHON,
+) -> StudyResult:
+    """A Monte Carlo discard study: `samples` draws of the perturbed fields,
+    sample i drawn from its own stream (`seed`, i), so a sample is the same
+    whatever the count, the executor or the order.
+
+    `perturb`: a TOML/JSON perturbation file, or a list of entries
+    ``{"path": "initial.pitch_rate", "distribution": "normal", "std": "5
+    rad/s"}`` (docs/study.md); None: the default release asymmetries.
+    `discard`: "asymmetric" (default) or "symmetric". `plates`: witness
+    plates (distances, added to the stations) whose dispersion the
+    statistics and `plot.dispersion` give. The other arguments as `sweep`'s."""
+    from sabotsep.study import montecarlo as mc
+
+    if chunk < 1:
+        raise StudyError(f"chunk = {chunk}: expected at least 1 run per chunk")
+    if discard not in ("asymmetric", "symmetric"):
+        raise StudyError(f"discard {discard!r}: expected 'asymmetric' or 'symmetric'")
+    base = _case(case, overrides)
+    if perturb is None:
+        perturbations = mc.default_perturbations(base.petal.petal_count(), discard)
+    elif isinstance(perturb, str | Path):
+        perturbations = mc.load_perturbations(perturb)
+    else:
+        perturbations = mc.parse_perturbations(list(perturb))
+    patcher = CasePatcher(mc.monte_carlo_case(base, discard))
+    rows = mc.sample_rows(perturbations, patcher, seed, samples)
+    plates_m = _distances(plates, "plates")
+    stations_m = _stations(stations)
+    stations_m += [x for x in plates_m if x not in stations_m]
+    extra = {
+        "seed": seed,
+        "perturbations": [[p.path, p.distribution, p.params] for p in perturbations],
+    }
+    study = Study("montecarlo", patcher, rows, stations_m, chunk, extra)
+    return _execute(
+        study, plates_m, out, overwrite, resume, progress,
+        _executor(executor, client, workers, threads), options,
+    )  # fmt: skip
+
+
+# ---------------------------------------------------------------- running
+
+
+def _execute(
+    study: Study,
+    plates_m: list[float],
+    out: str | Path | None,
+    overwrite: bool,
+    resume: bool,
+    progress: bool,
+    make_executor: Callable[[], Any],
+    options: FolderOptions,
+) -> StudyResult:
+    """Everything is checked before anything is written: the rows (by the
+    case layer), the folder policy, then the executor (a scheduler is
+    reached); a forced folder is cleared only then."""
+    study.patcher.validate(study.rows)
+    definition = study.definition()
+    folder = None
+    if out is not None:
+        out = Path(out)
+        resume = resume and not overwrite  # overwrite=True starts again
+        folder = OutputFolder(out, study.kind, force=overwrite, resume=resume, options=options)
+        folder.check()
+    start = time.perf_counter()
+    executor = make_executor()
+    try:
+        if folder is None:
+            frame = run_study(study, None, executor, progress=progress)
+            return _finish(study, frame, definition, plates_m, None, start, progress)
+        with folder:
+            store = ChunkStore(out, definition, resume, options)
+            frame = run_study(study, out, executor, progress=progress, store=store)
+            return _finish(study, frame, definition, plates_m, out, start, progress)
+    finally:
+        executor.close()
+
+
+def _finish(
+    study: Study,
+    frame: Any,
+    definition: dict[str, Any],
+    plates_m: list[float],
+    out: Path | None,
+    start: float,
+    progress: bool,
+) -> StudyResult:
+    result = StudyResult(
+        study.kind,
+        frame,
+        study.patcher.case,
+        definition,
+        plates_m,
+        out,
+        time.perf_counter() - start,
+        progress,
+    )
+    if out is not None:
+        result.save_table(out)
+    failed = result.failed
+    if failed:
+        first = frame["error"].dropna().iloc[0]
+        if failed == len(frame):
+            raise StudyFailed(f"every run of the study failed; the first: {first}", result)
+        warnings.warn(f"{failed} of {len(frame)} runs failed; the first: {first}", StudyWarning, 3)
+    if out is not None and study.kind == "montecarlo":
+        result.save_statistics(out)
+    return result
+
+
+def _executor(executor: Any, client: Any, workers: int | None, threads: int | None) -> Any:
+    """A maker of the executor, called once the folder is checked."""
+    from sabotsep.study import executors
+
+    if executor is not None:
+        return executor
+    if client is not None:
+        return lambda: executors.DaskExecutor(client)
+    if workers is not None:
+        if workers < 1:
+            raise StudyError(f"workers = {workers}: expected at least 1")
+        return lambda: executors.ProcessExecutor(workers)
+    if threads is not None and threads < 1:
+        raise StudyError(f"threads = {threads}: expected at least 1")
+    return lambda: executors.ThreadExecutor(threads)
+
+
+# ---------------------------------------------------------------- arguments
+
+
+def _case(case: Case | str | Path, overrides: Mapping[str, Any] | None) -> Case:
+    if isinstance(case, Case):
+        return case.with_overrides(dict(overrides)) if overrides else case
+    return load_case(case, overrides)
+
+
+def _axes(vary: Vary, patcher: CasePatcher) -> list[Axis]:
+    items: list[Any]
+    if isinstance(vary, str):
+        items = [vary]
+    elif isinstance(vary, Mapping):
+        items = list(vary.items())
+    else:
+        items = list(vary)
+    if not items:
+        raise StudyError("vary: expected at least one field and its values")
+    axes = []
+    for item in items:
+        if isinstance(item, str):
+            axes.append(parse_vary(item, patcher))
+            continue
+        path, spec = item
+        if isinstance(spec, str):
+            axes.append(parse_vary(f"{path}={spec}", patcher))
+            continue
+        path = canonical(path)
+        unit = patcher.unit_of(path)
+        values = tuple(_number(_text(v), unit, f"vary {path}") for v in spec)
+        if not values:
+            raise StudyError(f"vary {path}: expected at least one value")
+        axes.append(Axis(path, values, unit))
+    return axes
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, pint.Quantity):
+        return f"{value.magnitude!r} {value.units:~}"
+    return str(value)
+
+
+def _distances(values: Distances, what: str) -> list[float]:
+    """Distances in metres: numbers of metres or lengths with a unit."""
+    from sabotsep.units import UnitError, parse_quantity, to_si
+
+    out = []
+    for value in values or ():
+        try:
+            metres = (
+                float(value)
+                if isinstance(value, int | float)
+                else to_si(parse_quantity(value, "length"), "length")
+            )
+        except UnitError as err:
+            raise StudyError(f"{what}: {value!r}: {err}") from None
+        if not (0 <= metres < float("inf")):
+            raise StudyError(f"{what}: {value!r}: expected a distance ≥ 0")
+        out.append(metres)
+    return out
+
+
+def _stations(stations: Distances) -> list[float]:
+    return _distances(stations, "stations") if stations else list(DEFAULT_STATIONS_M)
