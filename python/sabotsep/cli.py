@@ -517,10 +517,12 @@ def command_run(args: argparse.Namespace) -> int:
     except Exception as err:  # the core's errors carry their own message
         print(f"sabotsep: simulation failed: {err}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    from sabotsep.outputs import write_run
+    from sabotsep.files import COMMAND_LINE
 
+    if result.case is None:  # a stand-in simulate (tests) may leave it unset
+        result.case = case
     with output_folder(args, out_dir, "run"):
-        write_run(result, case, out_dir, plot=args.plot)
+        result.save(out_dir, overwrite=args.force, plot=args.plot, options=COMMAND_LINE)
         print(run_summary(result, case))
         print(f"outputs written to {out_dir}")
         if getattr(args, "view", False):

@@ -255,8 +255,12 @@ class OutputFolder:
             present = [p for p in present if self._is_own(p)]
         return present
 
+    def _resumes(self, present: list[str]) -> bool:
+        """Resuming continues a study the folder holds; any other files refuse it."""
+        return self.resume and MANIFEST_STUDY in present
+
     def _refuse_if_used(self, present: list[str]) -> None:
-        if not present or self.resume or self.force:
+        if not present or self._resumes(present) or self.force:
             return
         shown = ", ".join(sorted(present)[:3]) + (", ..." if len(present) > 3 else "")
         o = self.options
@@ -270,7 +274,7 @@ class OutputFolder:
     def _apply_policy(self) -> None:
         present = self._present()
         self._refuse_if_used(present)
-        if not present or self.resume:
+        if not present or self._resumes(present):
             return
         for name, command in list(self.entries.items()):
             if self.adds and command != self.command:

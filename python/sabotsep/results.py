@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from sabotsep.case import Case
+    from sabotsep.files import FolderOptions
 
 REQUIRED_COLUMNS = ("body", "t_s", "x_m", "r_m", "dr_m", "alpha_deg", "regime")
 STEP_LOG_COLUMNS = ("t_s", "dt_s", "error", "accepted")
@@ -130,6 +131,27 @@ class SimulationResult:
         import pandas as pd
 
         return pd.DataFrame(rows, columns=list(self.columns))
+
+    def save(
+        self,
+        directory: str | Path,
+        overwrite: bool = False,
+        plot: bool = False,
+        options: FolderOptions | None = None,
+    ) -> dict[str, Path]:
+        """Write the run as `sabotsep run` writes it (the command calls this):
+        trajectory.csv, steps.csv, summary.json, case.toml and, with `plot`,
+        trajectory.png. A folder holding files is refused unless
+        `overwrite=True`, which first removes what sabotsep wrote there
+        before. Returns the paths by file name."""
+        from sabotsep.files import PYTHON, OutputFolder
+        from sabotsep.outputs import write_run
+
+        if self.case is None:
+            raise ResultError("save needs the result's case (simulate() sets it)")
+        folder_options = options if options is not None else PYTHON
+        with OutputFolder(directory, "run", force=overwrite, options=folder_options):
+            return write_run(self, self.case, directory, plot=plot)
 
     # ---- notebook and figures (sabotsep.display, sabotsep.plotting)
 
