@@ -299,3 +299,25 @@ def test_partial_failures_warn_once_through_the_command_lines_log(tmp_path, caps
     assert main(argv) == 0
     err = capsys.readouterr().err
     assert err.count("sabotsep: warning: 1 of 2 runs failed; the first: ") == 1
+
+
+def test_the_report_shows_a_bar_over_its_stages(monkeypatch, tmp_path, capfd):
+    import sabotsep.report as report
+    from sabotsep.report.paper import SHOTS, paper_stages
+
+    seen = []
+
+    def stand_in(data, done):  # the stages as the study reports them, without the runs
+        for stage in paper_stages():
+            seen.append(stage)
+            done(stage)
+
+    monkeypatch.setattr(report, "paper_study", stand_in)
+    monkeypatch.setattr(report, "write_report", lambda study, out: tmp_path / "index.html")
+    report.build_paper_report(tmp_path, progress=True)
+    total = len(paper_stages()) + 1
+    err = capfd.readouterr().err
+    assert "report: 100%" in err and f"{total}/{total}" in err and "figures and page" in err
+    assert seen[0] == "Figure 9" and seen[-1] == "readings" and len(seen) == 2 + len(SHOTS)
+    report.build_paper_report(tmp_path, progress=False)
+    assert capfd.readouterr().err == ""

@@ -568,7 +568,7 @@ def command_report(args: argparse.Namespace) -> int:
             raise UsageError(f"--data {str(item)!r}: no such file {str(item.path)!r}")
     try:
         with output_folder(args, args.out, "report"):
-            index = build_paper_report(args.out, files)
+            index = build_paper_report(args.out, files, progress=not getattr(args, "quiet", 0))
     except MeasurementError as err:  # names the file, line and column
         raise UsageError(str(err)) from None
     print(f"report written to {index}")

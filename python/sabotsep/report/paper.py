@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import shlex
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -502,22 +502,31 @@ def data_files(
 def paper_study(
     data: str | Path | DataFile | Sequence[str | Path | DataFile] | None = None,
     with_readings: bool = True,
+    done: Callable[[str], None] | None = None,
 ) -> Study:
     """Rerun the paper's study: Figure 9, Figures 10–13, the claims, and the open
     readings' spread on Figure 9's case. `data`: the measurement files (`FILE` or
-    `CASE=FILE`, see DataFile)."""
+    `CASE=FILE`, see DataFile). `done(stage)` after each of `paper_stages()`
+    (a progress bar's step)."""
     from sabotsep.report.readings import readings
 
+    step = done if done is not None else (lambda stage: None)
     started = datetime.now(UTC).isoformat(timespec="seconds")
     start = time.perf_counter()
     files = data_files(data)
     measured = [p for f in files for p in load_measurements(f)]
     fig9 = figure9()
-    comparisons = [comparison(shot, measured) for shot in SHOTS]
+    step("Figure 9")
+    comparisons = []
+    for shot in SHOTS:
+        comparisons.append(comparison(shot, measured))
+        step(shot.case)
     runs = fig9.all_runs + [
         r for c in comparisons for r in (c.modified, c.original) if r is not None
     ]
     unplaced = [p for p in measured if not any(p.belongs_to(case) for case in SHOT_CASES)]
+    found = readings(FIGURE9_CASE) if with_readings else None
+    step("readings")
     return Study(
         fig9,
         comparisons,
@@ -527,5 +536,10 @@ def paper_study(
         started=started,
         seconds=time.perf_counter() - start,
         runs=runs,
-        readings=readings(FIGURE9_CASE) if with_readings else None,
+        readings=found,
     )
+
+
+def paper_stages(with_readings: bool = True) -> list[str]:
+    """What `paper_study` reports as done, in order."""
+    return ["Figure 9", *(shot.case for shot in SHOTS)] + (["readings"] if with_readings else [])
