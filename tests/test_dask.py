@@ -77,3 +77,14 @@ def test_a_killed_worker_loses_nothing(client, serial, tmp_path):
     assert executor.killed
     pd.testing.assert_frame_equal(serial, frame)
     assert len(list((tmp_path / "chunks").glob("*.parquet"))) == 12
+
+
+def test_montecarlo_from_python_on_a_client_equals_the_thread_pool(client):
+    import sabotsep
+
+    perturb = [{"path": "freestream.pressure", "distribution": "normal", "std": "20 torr"}]
+    args = {"samples": 6, "seed": 5, "discard": "symmetric", "chunk": 2, "progress": False}
+    on_cluster = sabotsep.montecarlo("hvp_009", perturb, client=client, **args)
+    here = sabotsep.montecarlo("hvp_009", perturb, **args)
+    pd.testing.assert_frame_equal(here.table, on_cluster.table)
+    assert client.status == "running"  # the caller's client is left open

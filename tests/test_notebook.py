@@ -1,7 +1,8 @@
 """sabotsep in a real Jupyter kernel (nbclient + ipykernel): with the inline
 backend, importing every sabotsep module leaves the backend inline, the
 user's own plt.show() still draws, and a result and a case display as a
-short repr, an HTML table and an inline figure."""
+short repr, an HTML table and an inline figure; a sweep and a Monte Carlo
+run from Python, show a progress bar, and plot inline."""
 
 from __future__ import annotations
 
@@ -23,6 +24,12 @@ CELLS = [
     "result.plot()",
     "result.case",
     "result.info()",
+    "study = sabotsep.sweep('hvp_009', {'freestream.pressure': ['370 torr', '430 torr']},\n"
+    "                       progress=False)\nstudy",
+    "study.plot.xy('freestream.pressure', 'free_flight_last_x_m')",
+    "mc = sabotsep.montecarlo('hvp_009', samples=6, seed=1, plates=['2 m'])\n"
+    "mc.stations['y'].dims, mc.stations['y'].attrs['units']",
+    "mc.plot.dispersion(2.0)",
 ]
 
 
@@ -64,3 +71,21 @@ def test_a_result_plots_inline_and_its_case_displays(outputs):
     assert "<table>" in _data(outputs[5], "text/html")[0]
     printed = "".join(o.get("text", "") for o in outputs[6] if o["output_type"] == "stream")
     assert "status" in printed and "petal1 at the end" in printed
+
+
+def test_a_sweep_from_python_displays_and_plots_inline(outputs):
+    (text,) = _data(outputs[7], "text/plain")
+    assert text.startswith("<StudyResult sweep of hvp_009: 2 runs (0 failed)") and "\n" not in text
+    assert "<table>" in _data(outputs[7], "text/html")[0]
+    assert not [o for o in outputs[7] if o["output_type"] == "stream"]  # progress=False
+    assert len(_data(outputs[8], "image/png")) == 1
+
+
+def test_a_monte_carlo_from_python_shows_its_progress_and_plots_inline(outputs):
+    (dims,) = _data(outputs[9], "text/plain")
+    assert dims == "(('run', 'station', 'body'), 'm')"
+    shown = "".join(
+        o.get("text", "") for o in outputs[9] if o["output_type"] == "stream"
+    ) + "".join(str(o.get("data", {})) for o in outputs[9] if o["output_type"] == "display_data")
+    assert "montecarlo" in shown and "6/6" in shown
+    assert len(_data(outputs[10], "image/png")) == 1

@@ -14,7 +14,7 @@ from typing import Any
 
 from sabotsep import __version__
 from sabotsep.case import Case, CaseError, CaseWarning, list_cases, load_case
-from sabotsep.extras import MissingExtra
+from sabotsep.extras import MissingExtra, require
 from sabotsep.files import OutputError, OutputFolder, OutputRefused
 from sabotsep.results import SimulationResult
 
@@ -510,6 +510,8 @@ def command_run(args: argparse.Namespace) -> int:
     case = prepare_case(args).resolved()
     out_dir = _out_dir(args)
     output_folder(args, out_dir, "run").check()  # refused before the run, not after
+    if getattr(args, "view", False):
+        require("plotly")  # the [view] extra, also before the run
     try:
         result = simulate_function()(case)
     except CaseError:
