@@ -51,6 +51,17 @@ def _mc(**kw):
     return sabotsep.montecarlo("hvp_009", **({"perturb": PERTURB} | args | kw))
 
 
+def _sweep(**kw):
+    args = {"progress": False, "chunk": 1}
+    return sabotsep.sweep("hvp_009", {"freestream.pressure": PRESSURES}, **(args | kw))
+
+
+@pytest.fixture(scope="module")
+def ran(tmp_path_factory):
+    """A Monte Carlo study with a plate, run in a folder."""
+    return _mc(plates=[2.0], out=tmp_path_factory.mktemp("ran") / "mc")
+
+
 def _files(folder):
     return sorted(
         str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file() and p.name[0] != "."
@@ -184,27 +195,26 @@ def test_some_failed_runs_warn_and_stay_in_the_table():
 # ---------------------------------------------------------------- folders
 
 
-def test_out_writes_what_the_command_line_writes(tmp_path):
+def test_out_writes_what_the_command_line_writes(tmp_path, ran):
     cli = tmp_path / "cli"
     argv = ["montecarlo", "hvp_009", "--samples", "8", "--seed", "3", "--discard", "symmetric"]
     perturb = tmp_path / "p.json"
     perturb.write_text(json.dumps(PERTURB))
     argv += ["--perturb", str(perturb), "--plate", "2m", "--chunk", "3", "--out", str(cli), "-q"]
     assert main(argv) == 0
-    study = _mc(plates=[2.0], out=tmp_path / "py")
-    assert study.out == tmp_path / "py"
-    assert _files(tmp_path / "py") == _files(cli)
+    assert _files(ran.out) == _files(cli)
     assert "plate_2m_dispersion.png" in _files(cli) and "chunks/chunk-000002.parquet" in _files(cli)
     pd.testing.assert_frame_equal(
-        pd.read_parquet(cli / "samples.parquet"), pd.read_parquet(tmp_path / "py/samples.parquet")
+        pd.read_parquet(cli / "samples.parquet"), pd.read_parquet(ran.out / "samples.parquet")
     )
-    for name in ("statistics.json", "study.json"):
-        py = json.loads((tmp_path / "py" / name).read_text())
-        line = json.loads((cli / name).read_text())
-        assert py == line if name == "study.json" else py["plates"] == line["plates"]
+    assert json.loads((ran.out / "study.json").read_text()) == json.loads(
+        (cli / "study.json").read_text()
+    )
+    py, line = (json.loads((d / "statistics.json").read_text()) for d in (ran.out, cli))
+    assert py["plates"] == line["plates"] and py["outputs"] == line["outputs"]
 
 
-def test_save_writes_the_folder_of_a_run_in_memory_less_its_chunks(tmp_path):
+def test_save_writes_the_folder_of_a_run_in_memory_less_its_chunks(tmp_path, ran):
     study = _mc(plates=[2.0])
     paths = study.save(tmp_path / "saved")
     assert sorted(p.name for p in paths) == [
@@ -215,7 +225,6 @@ def test_save_writes_the_folder_of_a_run_in_memory_less_its_chunks(tmp_path):
         "statistics.json",
         "study.json",
     ]
-    ran = _mc(plates=[2.0], out=tmp_path / "ran")
     assert _files(tmp_path / "saved") == [f for f in _files(ran.out) if not f.startswith("chunks")]
     pd.testing.assert_frame_equal(study.table, pd.read_parquet(tmp_path / "saved/samples.parquet"))
     # the plot command reads a saved folder
@@ -226,50 +235,55 @@ def test_save_writes_the_folder_of_a_run_in_memory_less_its_chunks(tmp_path):
 def test_a_folder_holding_other_files_is_refused_in_python_terms(tmp_path):
     (tmp_path / "notes.txt").write_text("mine")
     with pytest.raises(OutputRefused) as refused:
-        _mc(out=tmp_path)
+        _sweep(out=tmp_path)
     message = str(refused.value)
     assert "overwrite=True" in message and "--" not in message
     # forced: sabotsep's own earlier files would go, another's file stays
-    _mc(out=tmp_path, overwrite=True)
+    _sweep(out=tmp_path, overwrite=True)
     assert (tmp_path / "notes.txt").read_text() == "mine"
     with pytest.raises(OutputRefused, match="overwrite=True"):
-        _mc().save(tmp_path)
+        _sweep().save(tmp_path)
 
 
-def test_a_rerun_of_a_finished_study_returns_it_without_running(tmp_path):
-    first = _mc(out=tmp_path / "mc")
+def test_a_rerun_of_a_finished_study_returns_it_without_running(ran):
+    before = {p: p.stat().st_mtime_ns for p in ran.out.rglob("*") if p.is_file()}
     again = Counting()
-    second = _mc(out=tmp_path / "mc", executor=lambda: again)
+    second = _mc(plates=[2.0], out=ran.out, executor=lambda: again)
     assert again.chunks == 0
-    pd.testing.assert_frame_equal(first.table, second.table)
+    pd.testing.assert_frame_equal(ran.table, second.table)
+    assert second.stats == ran.stats
+    written = [p.name for p, t in before.items() if p.stat().st_mtime_ns != t]
+    assert not [n for n in written if not n.startswith(".sabotsep")]  # nothing rewritten
 
 
 def test_a_stopped_study_continues_where_it_stopped(tmp_path):
-    whole = _mc().table
-    out = tmp_path / "mc"
+    whole = _sweep().table
+    out = tmp_path / "sweep"
     stopping = Counting(stop_after=1)
     with pytest.raises(KeyboardInterrupt):
-        _mc(out=out, executor=lambda: stopping)
+        _sweep(out=out, executor=lambda: stopping)
     assert len(list((out / "chunks").glob("*.parquet"))) == 1
+    assert not (out / "results.parquet").exists()
     rest = Counting()
-    resumed = _mc(out=out, executor=lambda: rest)
-    assert rest.chunks == 2  # 8 samples in chunks of 3: the two not on disk
+    resumed = _sweep(out=out, executor=lambda: rest)
+    assert rest.chunks == 2  # 3 runs in chunks of 1: the two not on disk
     pd.testing.assert_frame_equal(whole, resumed.table)
+    pd.testing.assert_frame_equal(whole, pd.read_parquet(out / "results.parquet"))
 
 
 def test_a_different_study_in_the_folder_is_named_not_resumed(tmp_path):
-    out = tmp_path / "mc"
-    _mc(out=out)
+    out = tmp_path / "sweep"
+    _sweep(out=out)
     with pytest.raises(StudyError) as differs:
-        _mc(out=out, seed=4)
+        _sweep(out=out, stations=[3.0])
     message = str(differs.value)
-    assert "differs in rows_sha256, seed" in message and "overwrite=True" in message
+    assert "differs in stations_m" in message and "overwrite=True" in message
     assert "--" not in message
     with pytest.raises(OutputRefused, match="resume=True to continue"):
-        _mc(out=out, resume=False)
-    replaced = _mc(out=out, seed=4, overwrite=True)
-    assert json.loads((out / "study.json").read_text())["seed"] == 4
-    pd.testing.assert_frame_equal(replaced.table, _mc(seed=4).table)
+        _sweep(out=out, resume=False)
+    replaced = _sweep(out=out, stations=[3.0], overwrite=True)
+    assert json.loads((out / "study.json").read_text())["stations_m"] == [3.0]
+    pd.testing.assert_frame_equal(replaced.table, _sweep(stations=[3.0]).table)
     manifest = json.loads((out / MANIFEST_FILE).read_text())["files"]
     assert set(manifest) == set(_files(out))
 

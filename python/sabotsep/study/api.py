@@ -23,7 +23,14 @@ from sabotsep.case import Case, load_case
 from sabotsep.files import PYTHON, FolderOptions, OutputFolder
 from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, parse_vary
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
-from sabotsep.study.result import StudyFailed, StudyResult, StudyWarning
+from sabotsep.study.result import (
+    CONVERGENCE_PNG,
+    STATISTICS_JSON,
+    TABLES,
+    StudyFailed,
+    StudyResult,
+    StudyWarning,
+)
 from sabotsep.study.run import DEFAULT_CHUNK, DEFAULT_STATIONS_M, Study, run_study
 from sabotsep.study.store import ChunkStore
 
@@ -190,13 +197,21 @@ def _execute(
     try:
         if folder is None:
             frame = run_study(study, None, executor, progress=progress)
-            return _finish(study, frame, definition, plates_m, None, start, progress)
+            return _finish(study, frame, definition, plates_m, start, progress)
         with folder:
             store = ChunkStore(out, definition, resume, options)
+            written = len(store.done()) == study.n_chunks and _written(study.kind, out)
             frame = run_study(study, out, executor, progress=progress, store=store)
-            return _finish(study, frame, definition, plates_m, out, start, progress)
+            return _finish(study, frame, definition, plates_m, start, progress, out, not written)
     finally:
         executor.close()
+
+
+def _written(kind: str, out: Path) -> bool:
+    """A finished study's files are all in the folder (a rerun rewrites nothing)."""
+    names = [f"{TABLES[kind]}.parquet", f"{TABLES[kind]}.csv"]
+    names += [STATISTICS_JSON, CONVERGENCE_PNG] if kind == "montecarlo" else []
+    return all((out / name).is_file() for name in names)
 
 
 def _finish(
@@ -204,10 +219,12 @@ def _finish(
     frame: Any,
     definition: dict[str, Any],
     plates_m: list[float],
-    out: Path | None,
     start: float,
     progress: bool,
+    out: Path | None = None,
+    write: bool = False,
 ) -> StudyResult:
+    """The result, run in `out` (None: in memory); `write`: its files written there."""
     result = StudyResult(
         study.kind,
         frame,
@@ -218,7 +235,7 @@ def _finish(
         time.perf_counter() - start,
         progress,
     )
-    if out is not None:
+    if write and out is not None:
         result.save_table(out)
     failed = result.failed
     if failed:
@@ -226,7 +243,7 @@ def _finish(
         if failed == len(frame):
             raise StudyFailed(f"every run of the study failed; the first: {first}", result)
         warnings.warn(f"{failed} of {len(frame)} runs failed; the first: {first}", StudyWarning, 3)
-    if out is not None and study.kind == "montecarlo":
+    if write and out is not None and study.kind == "montecarlo":
         result.save_statistics(out)
     return result
 
