@@ -186,23 +186,22 @@ def _execute(
     reached); a forced folder is cleared only then."""
     study.patcher.validate(study.rows)
     definition = study.definition()
-    folder = None
-    if out is not None:
-        out = Path(out)
-        resume = resume and not overwrite  # overwrite=True starts again
-        folder = OutputFolder(out, study.kind, force=overwrite, resume=resume, options=options)
+    where = Path(out) if out is not None else None
+    resume = resume and not overwrite  # overwrite=True starts again
+    if where is not None:
+        folder = OutputFolder(where, study.kind, force=overwrite, resume=resume, options=options)
         folder.check()
     start = time.perf_counter()
     executor = make_executor()
     try:
-        if folder is None:
+        if where is None:
             frame = run_study(study, None, executor, progress=progress)
             return _finish(study, frame, definition, plates_m, start, progress)
         with folder:
-            store = ChunkStore(out, definition, resume, options)
-            written = len(store.done()) == study.n_chunks and _written(study.kind, out)
-            frame = run_study(study, out, executor, progress=progress, store=store)
-            return _finish(study, frame, definition, plates_m, start, progress, out, not written)
+            store = ChunkStore(where, definition, resume, options)
+            written = len(store.done()) == study.n_chunks and _written(study.kind, where)
+            frame = run_study(study, where, executor, progress=progress, store=store)
+            return _finish(study, frame, definition, plates_m, start, progress, where, not written)
     finally:
         executor.close()
 
