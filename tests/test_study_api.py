@@ -335,3 +335,18 @@ def test_the_report_shows_a_bar_over_its_stages(monkeypatch, tmp_path, capfd):
     assert seen[0] == "Figure 9" and seen[-1] == "readings" and len(seen) == 2 + len(SHOTS)
     report.build_paper_report(tmp_path, progress=False)
     assert capfd.readouterr().err == ""
+
+
+def test_messages_name_the_python_arguments_not_the_flags():
+    for call in (
+        lambda: sabotsep.sweep("hvp_009", ["freestream.pressure"]),
+        lambda: sabotsep.sweep("hvp_009", {"freestream.pressure": "1:2"}),
+        lambda: sabotsep.sweep(
+            "hvp_009", {"freestream.pressure": "1:2:3"}, design="lhs", samples=0
+        ),
+        lambda: sabotsep.montecarlo("hvp_009", samples=0, seed=1),
+        lambda: sabotsep.montecarlo("hvp_009", samples=2, seed=-1),
+    ):
+        with pytest.raises(StudyError) as refused:
+            call()
+        assert "--" not in str(refused.value), str(refused.value)

@@ -87,11 +87,11 @@ def sweep(
     if design == "lhs":
         if samples is None:
             raise StudyError("design='lhs' needs samples=N (the points of the hypercube)")
-        rows = lhs_design(axes, samples, seed)
+        rows = lhs_design(axes, samples, seed, python=True)
     elif design == "grid":
         if samples is not None:
             raise StudyError("samples is for design='lhs'; a grid's size is its values' counts")
-        rows = grid_design(axes)
+        rows = grid_design(axes, python=True)
     else:
         raise StudyError(f"design {design!r}: expected 'grid' or 'lhs'")
     extra = {"design": design, "seed": seed}
@@ -153,7 +153,7 @@ def montecarlo(
     else:
         perturbations = mc.parse_perturbations(list(perturb))
     patcher = CasePatcher(mc.monte_carlo_case(base, discard))
-    rows = mc.sample_rows(perturbations, patcher, seed, samples)
+    rows = mc.sample_rows(perturbations, patcher, seed, samples, python=True)
     plates_m = _distances(plates, "plates")
     stations_m = _stations(stations)
     stations_m += [x for x in plates_m if x not in stations_m]
@@ -286,11 +286,11 @@ def _axes(vary: Vary, patcher: CasePatcher) -> list[Axis]:
     axes = []
     for item in items:
         if isinstance(item, str):
-            axes.append(parse_vary(item, patcher))
+            axes.append(parse_vary(item, patcher, python=True))
             continue
         path, spec = item
         if isinstance(spec, str):
-            axes.append(parse_vary(f"{path}={spec}", patcher))
+            axes.append(parse_vary(f"{path}={spec}", patcher, python=True))
             continue
         path = canonical(path)
         unit = patcher.unit_of(path)

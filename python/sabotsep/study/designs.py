@@ -48,14 +48,20 @@ def _number(text: str, unit: str, where: str) -> float:
         raise StudyError(f"{where}: {text!r}: expected {expected} ({err})") from None
 
 
-def parse_vary(item: str, patcher: CasePatcher) -> Axis:
+def option(name: str, python: bool = False) -> str:
+    """How a message names an argument: `--samples` on the command line, `samples` in Python."""
+    return name if python else f"--{name}"
+
+
+def parse_vary(item: str, patcher: CasePatcher, python: bool = False) -> Axis:
     """One `PATH=SPEC` into an axis."""
+    vary = option("vary", python)
     path, sep, spec = item.partition("=")
     if not sep or not path.strip() or not spec.strip():
-        raise StudyError(f"--vary {item!r}: expected PATH=SPEC (start:stop:count or a,b,c)")
+        raise StudyError(f"{vary} {item!r}: expected PATH=SPEC (start:stop:count or a,b,c)")
     path = canonical(path)
     unit = patcher.unit_of(path)
-    where = f"--vary {path}"
+    where = f"{vary} {path}"
     if ":" in spec:
         parts = spec.split(":")
         if len(parts) != 3:
@@ -74,26 +80,31 @@ def parse_vary(item: str, patcher: CasePatcher) -> Axis:
     return Axis(path, values, unit)
 
 
-def grid_design(axes: list[Axis]) -> list[dict[str, float]]:
+def grid_design(axes: list[Axis], python: bool = False) -> list[dict[str, float]]:
     """Every combination of the axes' values, the last axis fastest."""
     if not axes:
         return [{}]
-    check_run_count(math.prod(len(a.values) for a in axes), "--vary: the grid's")
+    check_run_count(math.prod(len(a.values) for a in axes), f"{option('vary', python)}: the grid's")
     return [
         dict(zip([a.path for a in axes], combo, strict=True))
         for combo in itertools.product(*(a.values for a in axes))
     ]
 
 
-def lhs_design(axes: list[Axis], samples: int, seed: int) -> list[dict[str, float]]:
+def lhs_design(
+    axes: list[Axis], samples: int, seed: int, python: bool = False
+) -> list[dict[str, float]]:
     """A Latin hypercube of `samples` points over each axis's [min, max]."""
     from scipy.stats import qmc
 
+    name = option("samples", python)
     if samples < 1:
-        raise StudyError(f"--samples {samples}: expected at least 1")
-    check_run_count(samples, f"--samples {samples}")
+        raise StudyError(f"{name} {samples}: expected at least 1")
+    check_run_count(samples, f"{name} {samples}")
     if not axes:
-        raise StudyError("--design lhs: expected at least one --vary")
+        raise StudyError(
+            f"{option('design', python)} lhs: expected at least one {option('vary', python)}"
+        )
     unit = qmc.LatinHypercube(d=len(axes), seed=np.random.default_rng(seed)).random(samples)
     low = np.array([a.bounds[0] for a in axes])
     high = np.array([a.bounds[1] for a in axes])

@@ -20,7 +20,7 @@ import numpy as np
 
 from sabotsep.case import Case
 from sabotsep.files import InputFileError, read_text
-from sabotsep.study.designs import _number
+from sabotsep.study.designs import _number, option
 from sabotsep.study.limits import check_run_count
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 
@@ -93,14 +93,19 @@ def draw(rng: np.random.Generator, distribution: str, b: dict[str, float]) -> fl
 
 
 def sample_rows(
-    perturbations: list[Perturbation], patcher: CasePatcher, seed: int, count: int
+    perturbations: list[Perturbation],
+    patcher: CasePatcher,
+    seed: int,
+    count: int,
+    python: bool = False,
 ) -> list[dict[str, float]]:
     """The draws of samples 0..count-1, each from default_rng([seed, index])."""
+    samples = option("samples", python)
     if count < 1:
-        raise StudyError(f"--samples {count}: expected at least 1")
+        raise StudyError(f"{samples} {count}: expected at least 1")
     if seed < 0:
-        raise StudyError(f"--seed {seed}: expected a whole number ≥ 0")
-    check_run_count(count, f"--samples {count}")
+        raise StudyError(f"{option('seed', python)} {seed}: expected a whole number ≥ 0")
+    check_run_count(count, f"{samples} {count}")
     bounds = [(p.path, p.distribution, p.bounds(patcher)) for p in perturbations]
     rows = []
     for index in range(count):
