@@ -164,7 +164,7 @@ def test_bad_arguments_raise_python_errors_before_anything_runs(tmp_path):
     out = tmp_path / "never"
     with pytest.raises(StudyError, match="no such field"):
         sabotsep.sweep("hvp_009", {"freestream.presure": [1, 2]}, out=out, progress=False)
-    with pytest.raises(StudyError, match="design='lhs' needs samples"):
+    with pytest.raises(StudyError, match="design lhs needs samples N"):
         sabotsep.sweep("hvp_009", {"freestream.pressure": PRESSURES}, design="lhs")
     with pytest.raises(StudyError, match="expected a non-empty list"):
         sabotsep.montecarlo("hvp_009", [], samples=3, seed=1)

@@ -690,10 +690,6 @@ def _say_table(result: Any, table: Path) -> None:
 def command_sweep(args: argparse.Namespace) -> int:
     from sabotsep.study.api import sweep
 
-    if args.design == "lhs" and args.samples is None:
-        raise UsageError("--design lhs needs --samples N")
-    if args.design == "grid" and args.samples is not None:
-        raise UsageError("--samples is for --design lhs; a grid's size is its --vary counts")
     case = prepare_case(args)
     _run_study_command(
         lambda: sweep(

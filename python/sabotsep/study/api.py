@@ -20,8 +20,8 @@ from typing import Any
 import pint
 
 from sabotsep.case import Case, load_case
-from sabotsep.files import PYTHON, FolderOptions, OutputFolder
-from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, parse_vary
+from sabotsep.files import COMMAND_LINE, PYTHON, FolderOptions, OutputFolder
+from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, option, parse_vary
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 from sabotsep.study.result import (
     CONVERGENCE_PNG,
@@ -81,17 +81,22 @@ def sweep(
     after the study); `options`: how folder messages name the options."""
     if chunk < 1:
         raise StudyError(f"chunk = {chunk}: expected at least 1 run per chunk")
+    python = options != COMMAND_LINE  # how messages name the arguments
+    name = {n: option(n, python) for n in ("design", "samples", "vary")}
     resolved = _case(case, overrides)
     patcher = CasePatcher(resolved)
-    axes = _axes(vary, patcher)
+    axes = _axes(vary, patcher, python)
     if design == "lhs":
         if samples is None:
-            raise StudyError("design='lhs' needs samples=N (the points of the hypercube)")
-        rows = lhs_design(axes, samples, seed, python=True)
+            raise StudyError(f"{name['design']} lhs needs {name['samples']} N")
+        rows = lhs_design(axes, samples, seed, python)
     elif design == "grid":
         if samples is not None:
-            raise StudyError("samples is for design='lhs'; a grid's size is its values' counts")
-        rows = grid_design(axes, python=True)
+            raise StudyError(
+                f"{name['samples']} is for {name['design']} lhs; "
+                f"a grid's size is its {name['vary']} counts"
+            )
+        rows = grid_design(axes, python)
     else:
         raise StudyError(f"design {design!r}: expected 'grid' or 'lhs'")
     extra = {"design": design, "seed": seed}
@@ -153,7 +158,7 @@ def montecarlo(
     else:
         perturbations = mc.parse_perturbations(list(perturb))
     patcher = CasePatcher(mc.monte_carlo_case(base, discard))
-    rows = mc.sample_rows(perturbations, patcher, seed, samples, python=True)
+    rows = mc.sample_rows(perturbations, patcher, seed, samples, options != COMMAND_LINE)
     plates_m = _distances(plates, "plates")
     stations_m = _stations(stations)
     stations_m += [x for x in plates_m if x not in stations_m]
@@ -273,7 +278,7 @@ def _case(case: Case | str | Path, overrides: Mapping[str, Any] | None) -> Case:
     return load_case(case, overrides)
 
 
-def _axes(vary: Vary, patcher: CasePatcher) -> list[Axis]:
+def _axes(vary: Vary, patcher: CasePatcher, python: bool) -> list[Axis]:
     items: list[Any]
     if isinstance(vary, str):
         items = [vary]
@@ -282,21 +287,22 @@ def _axes(vary: Vary, patcher: CasePatcher) -> list[Axis]:
     else:
         items = list(vary)
     if not items:
-        raise StudyError("vary: expected at least one field and its values")
+        raise StudyError(f"{option('vary', python)}: expected at least one field and its values")
     axes = []
     for item in items:
         if isinstance(item, str):
-            axes.append(parse_vary(item, patcher, python=True))
+            axes.append(parse_vary(item, patcher, python))
             continue
         path, spec = item
         if isinstance(spec, str):
-            axes.append(parse_vary(f"{path}={spec}", patcher, python=True))
+            axes.append(parse_vary(f"{path}={spec}", patcher, python))
             continue
         path = canonical(path)
         unit = patcher.unit_of(path)
-        values = tuple(_number(_text(v), unit, f"vary {path}") for v in spec)
+        where = f"{option('vary', python)} {path}"
+        values = tuple(_number(_text(v), unit, where) for v in spec)
         if not values:
-            raise StudyError(f"vary {path}: expected at least one value")
+            raise StudyError(f"{where}: expected at least one value")
         axes.append(Axis(path, values, unit))
     return axes
 
