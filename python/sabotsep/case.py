@@ -921,7 +921,8 @@ class Models(_Section):
         default=None,
         description=(
             "How the petal is held on the rod: 'frictionless', 'hinge' or 'springs' "
-            "(docs/model.md §4.4); unset: hinge for symmetric discard, frictionless for asymmetric (§14.2)."
+            "(docs/model.md §4.4); unset: hinge for symmetric discard, frictionless for "
+            "asymmetric (§14.2)."
         ),
     )
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from sabotsep.case import Case
 from sabotsep.files import InputFileError, read_text
-from sabotsep.study.designs import _number
+from sabotsep.study.designs import _number, option
 from sabotsep.study.limits import check_run_count
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 
@@ -95,14 +95,19 @@ def draw(rng: np.random.Generator, distribution: str, b: dict[str, float]) -> fl
 
 
 def sample_rows(
-    perturbations: list[Perturbation], patcher: CasePatcher, seed: int, count: int
+    perturbations: list[Perturbation],
+    patcher: CasePatcher,
+    seed: int,
+    count: int,
+    python: bool = False,
 ) -> list[dict[str, float]]:
     """The draws of samples 0..count-1, each from default_rng([seed, index])."""
+    samples = option("samples", python)
     if count < 1:
-        raise StudyError(f"--samples {count}: expected at least 1")
+        raise StudyError(f"{samples} {count}: expected at least 1")
     if seed < 0:
-        raise StudyError(f"--seed {seed}: expected a whole number ≥ 0")
-    check_run_count(count, f"--samples {count}")
+        raise StudyError(f"{option('seed', python)} {seed}: expected a whole number ≥ 0")
+    check_run_count(count, f"{samples} {count}")
     bounds = [(p.path, p.distribution, p.bounds(patcher)) for p in perturbations]
     rows = []
     for index in range(count):
@@ -152,16 +157,24 @@ def load_perturbations(path: str | Path) -> list[Perturbation]:
     except ValueError as err:
         raise StudyError(f"--perturb {path}: cannot read: {err}") from None
     items = data if isinstance(data, list) else data.get("perturb")
-    if not isinstance(items, list) or not items:
-        raise StudyError(f"--perturb {path}: expected a non-empty list 'perturb'")
+    return parse_perturbations(items, f"--perturb {path}")
+
+
+def parse_perturbations(items: Any, where: str = "perturb") -> list[Perturbation]:
+    """Perturbations from a list of {path, distribution, parameters...}
+    mappings (the entries of a perturbation file); Perturbations pass as they are."""
+    if not isinstance(items, list | tuple) or not items:
+        raise StudyError(f"{where}: expected a non-empty list 'perturb'")
     out = []
     for n, item in enumerate(items):
+        if isinstance(item, Perturbation):
+            item = {"path": item.path, "distribution": item.distribution, **item.params}
         if not isinstance(item, dict) or "path" not in item or "distribution" not in item:
-            raise StudyError(f"--perturb {path}: entry {n}: expected path and distribution")
+            raise StudyError(f"{where}: entry {n}: expected path and distribution")
         params = {k: v for k, v in item.items() if k not in ("path", "distribution")}
         if item["distribution"] not in DISTRIBUTIONS:
             raise StudyError(
-                f"--perturb {path}: entry {n}: distribution {item['distribution']!r}: "
+                f"{where}: entry {n}: distribution {item['distribution']!r}: "
                 f"expected one of {', '.join(DISTRIBUTIONS)}"
             )
         out.append(Perturbation(canonical(item["path"]), item["distribution"], params))
