@@ -12,22 +12,19 @@ profile (no `side_faces` given; docs/model.md §5.5.1). The range air is
 given by pressure and temperature, so a pressure sweep re-derives the
 density and speed of sound at each point.
 
-The sweep and the Monte Carlo study go through the command line's own
-entry point (`sabotsep sweep | montecarlo`, called in this process), with
-the arguments a shell user would type.
+The sweep and the Monte Carlo study are the Python functions
+`sabotsep.sweep()` and `sabotsep.montecarlo()` (the commands `sabotsep sweep`
+and `sabotsep montecarlo` are shells over them); each writes its folder as
+the command would.
 """
 
 from __future__ import annotations
 
-import contextlib
 import sys
 import warnings
 from pathlib import Path
 
-import pandas as pd
-
 import sabotsep
-from sabotsep import cli
 from sabotsep.case import CaseWarning, load_case
 from sabotsep.draw import petal_figure
 from sabotsep.files import save_figure, write_text
@@ -72,16 +69,6 @@ end_distance = "3 m"
 """
 
 
-def shell(*args: str, cwd: Path) -> None:
-    """A sabotsep command, as typed in a shell in `cwd` (run in this process:
-    `sabotsep.cli.main` is the command line)."""
-    print("$ sabotsep " + " ".join(args))
-    with contextlib.chdir(cwd):
-        code = cli.main(["-q", *args])
-    if code != 0:
-        raise SystemExit(f"sabotsep {args[0]} failed with exit code {code}")
-
-
 def main(out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     case_file = write_text(out / "three_petal.toml", CASE)
@@ -104,35 +91,30 @@ def main(out: Path) -> None:
     save_figure(result.plot(), out / "trajectory.png")
 
     print("\n== 4. a pressure sweep (temperature held: density and a derived)")
-    shell(
-        "sweep",
-        "three_petal.toml",
-        "--vary",
-        "freestream.pressure=0.5atm:1atm:3",
-        "--station",
-        "2m",
-        "--out",
-        "sweep",
-        cwd=out,
+    swept = sabotsep.sweep(
+        case,
+        vary={"freestream.pressure": "0.5 atm:1 atm:3"},
+        stations=["2 m"],
+        out=out / "sweep",
+        overwrite=True,
+        progress=False,
     )
-    table = pd.read_csv(out / "sweep" / "results.csv")
+    table = swept.table
     columns = [c for c in table.columns if c.startswith(("freestream.pressure", "dr_max_m@"))]
     print(table[columns].to_string(index=False))
 
     print("\n== 5. a Monte Carlo study of release asymmetry, a witness plate at 2 m")
-    shell(
-        "montecarlo",
-        "three_petal.toml",
-        "--samples",
-        "12",
-        "--seed",
-        "1",
-        "--plate",
-        "2m",
-        "--out",
-        "montecarlo",
-        cwd=out,
+    dispersion = sabotsep.montecarlo(
+        case,
+        samples=12,
+        seed=1,
+        plates=["2 m"],
+        out=out / "montecarlo",
+        overwrite=True,
+        progress=False,
     )
+    failed = int(dispersion.table["error"].notna().sum())
+    print(f"  {len(dispersion.table)} samples, {failed} failed")
     written = sorted(p.name for p in (out / "montecarlo").iterdir() if p.is_file())
     print("  wrote " + ", ".join(n for n in written if not n.startswith(".")))
 
