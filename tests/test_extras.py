@@ -33,12 +33,10 @@ def test_every_module_imports_and_run_works_without_the_extras(tmp_path):
         f"""
         import importlib, pkgutil, sys
 
-        class Blocked:
-            def find_spec(self, name, path=None, target=None):
-                if name.split(".")[0] in {BLOCKED!r}:
-                    raise ModuleNotFoundError(f"No module named {{name!r}}")
-
-        sys.meta_path.insert(0, Blocked())
+        # None in sys.modules: `import` fails and importlib.util.find_spec
+        # returns None, as for a package that is not installed.
+        for name in {BLOCKED!r}:
+            sys.modules[name] = None
         import sabotsep
         for m in pkgutil.walk_packages(sabotsep.__path__, "sabotsep."):
             importlib.import_module(m.name)
