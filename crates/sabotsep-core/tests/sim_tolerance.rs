@@ -30,9 +30,28 @@ fn kepler_global_error_follows_the_tolerance() {
     }
 }
 
-fn problem(rtol: f64, max_step: Option<f64>) -> Problem {
+/// Every model choice named, so the test does not follow the presets'
+/// defaults: the modified code's literal reading (segments, attached scoop,
+/// sonic corner, frictionless contact) and the cavity reading with the
+/// hinge and the scoop-state corner (model.md §14).
+const LITERAL: &str = r#"{"preset": "modified", "scoop_geometry": "segments",
+    "detached_scoop": "linear", "newtonian": "modified", "side_faces": "actual",
+    "pulse": "zukoski", "pulse_factor": 1.0, "underside_factor": 1.0,
+    "underside_choking": "never", "attached_corner": "sonic_pitot",
+    "scoop_loading": "literal", "interaction": "paper", "pivot": "aft_end",
+    "contact": "frictionless", "attitude": "planar"}"#;
+const CAVITY_HINGE: &str = r#"{"preset": "modified", "scoop_geometry": "segments",
+    "detached_scoop": "linear", "newtonian": "modified", "side_faces": "actual",
+    "pulse": "zukoski", "pulse_factor": 1.0, "underside_factor": 1.0,
+    "underside_choking": "never", "attached_corner": "scoop_state",
+    "scoop_loading": "cavity", "interaction": "paper", "pivot": "aft_end",
+    "contact": "hinge", "attitude": "planar"}"#;
+
+fn problem(models: &str, rtol: f64, max_step: Option<f64>) -> Problem {
     let mut spec: ProblemSpec = serde_json::from_str(HVP_009).unwrap();
+    spec.models = serde_json::from_str(models).unwrap();
     spec.solver.method = Some("dop853".into());
+    spec.solver.controller = Some(sabotsep_core::models::Controller::Standard);
     spec.solver.propagate = Some(sabotsep_core::models::Propagate::Higher);
     spec.solver.rtol = rtol;
     spec.solver.atol = rtol; // per unit of each state's scale (model.md §7.3.3)
@@ -49,11 +68,16 @@ fn column<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
 /// and outward pitch: at the end time, where every body's row is a step's
 /// end, and over all output rows (between steps: DOP853's continuous
 /// extension).
-fn error_over_tolerance(rtol: f64) -> (f64, f64) {
-    let reference = simulate(&problem(1e-13, Some(2e-6)));
-    let p = problem(rtol, None);
+fn error_over_tolerance(models: &str, rtol: f64) -> (f64, f64) {
+    let reference = simulate(&problem(models, 1e-13, Some(2e-6)));
+    let p = problem(models, rtol, None);
     let run = simulate(&p);
-    assert!(run.error.is_none() && reference.error.is_none());
+    assert!(
+        run.error.is_none() && reference.error.is_none(),
+        "{:?} {:?}",
+        run.error,
+        reference.error
+    );
     let (tr, rf) = (&run.trajectory, &reference.trajectory);
     assert_eq!(tr.body, rf.body);
     let s = free_scales(&p);
@@ -77,29 +101,36 @@ fn error_over_tolerance(rtol: f64) -> (f64, f64) {
             }
         }
     }
-    println!("rtol {rtol:e}: end {at_end:.2}x, all rows {anywhere:.2}x");
+    println!(
+        "rtol {rtol:e}: end {at_end:.2}x, all rows {anywhere:.2}x, {} steps ({} rejected)",
+        tr.n_steps, tr.n_rejected
+    );
     (at_end, anywhere)
 }
 
-#[test]
-fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_6() {
-    let (at_end, anywhere) = error_over_tolerance(1e-6);
-    assert!(at_end <= 10.0, "error {at_end:.1} × rtol at the end");
-    assert!(
-        anywhere <= 10.0,
-        "error {anywhere:.1} × rtol on the output rows"
-    );
+/// Each reading at each tolerance: the error at the end time and on every
+/// output row within 10× the tolerance. Without the load's switches located
+/// (model.md §3.9) the literal reading gave 3.8×, 14× and 330× at the end.
+fn assert_within_ten_times(models: &str) {
+    for rtol in [1e-6, 1e-8, 1e-10] {
+        let (at_end, anywhere) = error_over_tolerance(models, rtol);
+        assert!(
+            at_end <= 10.0,
+            "rtol {rtol:e}: {at_end:.1} × rtol at the end"
+        );
+        assert!(
+            anywhere <= 10.0,
+            "rtol {rtol:e}: {anywhere:.1} × rtol on the output rows"
+        );
+    }
 }
 
-/// Fails today: 14× at 1e-8 and 330× at 1e-10. The petal's right-hand side
-/// has kinks inside a phase that no event locates (step rejections cluster
-/// at t ≈ 0.58, 0.67, 1.03, 1.40, 1.55 and 1.62 ms), and a step across a
-/// kink loses the method's order (model.md §3.8).
 #[test]
-#[ignore = "kinks in the petal's loads are not located as events (model.md §3.8)"]
-fn hvp_009_global_error_within_ten_times_the_tolerance_at_1e_8_and_1e_10() {
-    for rtol in [1e-8, 1e-10] {
-        let (at_end, anywhere) = error_over_tolerance(rtol);
-        assert!(at_end.max(anywhere) <= 10.0, "rtol {rtol:e}");
-    }
+fn hvp_009_literal_reading_global_error_within_ten_times_the_tolerance() {
+    assert_within_ten_times(LITERAL);
+}
+
+#[test]
+fn hvp_009_cavity_hinge_reading_global_error_within_ten_times_the_tolerance() {
+    assert_within_ten_times(CAVITY_HINGE);
 }

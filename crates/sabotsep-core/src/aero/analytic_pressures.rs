@@ -9,6 +9,7 @@
 
 use nalgebra::Vector3;
 
+use super::branch::LoadBranch;
 use super::flow::FlowState;
 use super::interaction::{
     side_face_load, InteractionLoad, InteractionModel, InteractionPose, InteractionSurfaces,
@@ -127,6 +128,15 @@ impl InteractionVariant {
             scoop_flow: ScoopFlow::Stagnation,
             underside_regime: UndersideRegime::Supersonic,
             underside: loads.underside,
+            // Smooth in the pose: the analytical pressures have no switch.
+            branch: LoadBranch {
+                scoop: ScoopFlow::Stagnation,
+                outer_compressed: false,
+                underside: UndersideRegime::Supersonic,
+                pulse_pieces: None,
+                corner_closed: false,
+                aft_closed: false,
+            },
         })
     }
 }

@@ -47,6 +47,19 @@ impl FreeFlightSurfaces {
         })
     }
 
+    /// The shadowing piece the Newtonian load of `wind` is on (model.md §3.9).
+    pub fn branch(
+        &self,
+        model: NewtonianModel,
+        density: f64,
+        wind: &Vector3<f64>,
+    ) -> Result<u64, AeroError> {
+        let flow = NewtonianFlow::new(model, density, *wind)?;
+        let strips: Vec<&PreparedStrip> = std::iter::once(&self.base).chain(&self.scoop).collect();
+        let bands = [&self.outer, &self.underside];
+        Ok(flow.branch(&strips, &bands, &self.side_faces, &self.azimuths))
+    }
+
     /// Newtonian load about O for the air moving at `wind` relative to the
     /// petal (body axes, m/s).
     pub fn load(

@@ -8,6 +8,7 @@
 
 use nalgebra::Vector3;
 
+use super::branch::{pulse_pieces, LoadBranch};
 use super::flow::FlowState;
 pub use super::pitch::Pitch;
 use super::scoop::{PreparedStrip, RadialPressure};
@@ -198,6 +199,8 @@ pub struct InteractionLoad {
     /// The underside band's part of `load` (about O, body axes): the channel
     /// pressure the rod shares (model.md §7.6, [`rod_underside_load`]).
     pub underside: Load,
+    /// The smooth piece of the formulas this load came from (model.md §3.9).
+    pub branch: LoadBranch,
 }
 
 /// Gaps below this are treated as this (the channel is never quite closed,
@@ -314,11 +317,22 @@ impl InteractionModel {
         let underside = underside_load(&under.pressure, p_inf, self.underside_factor, surfaces);
         load += underside;
         load += side_face_load(&under.pressure, p_inf, self.underside_factor, surfaces);
+        let outer = &scoop[scoop.len() - 1];
+        let branch = LoadBranch {
+            scoop: sp.flow,
+            outer_compressed: sp.flow == ScoopFlow::Attached
+                && deflection_trig(outer, &pose.pitch).sin > 0.0,
+            underside: under.regime,
+            pulse_pieces: pulse_pieces(&under.pressure, surfaces),
+            corner_closed: pose.corner_gap < MIN_GAP,
+            aft_closed: pose.aft_gap < MIN_GAP,
+        };
         Ok(InteractionLoad {
             load,
             scoop_flow: sp.flow,
             underside_regime: under.regime,
             underside,
+            branch,
         })
     }
 }

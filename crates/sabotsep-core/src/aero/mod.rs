@@ -4,6 +4,7 @@ use nalgebra::Vector3;
 use std::ops::{Add, AddAssign};
 
 pub mod analytic_pressures;
+pub mod branch;
 pub mod flow;
 pub mod freeflight;
 pub mod interaction;

@@ -121,9 +121,8 @@ impl NewtonianFlow {
     pub fn prepared_strip(&self, strip: &PreparedStrip, az: &Azimuths) -> Load {
         let (sin_t, cos_t) = (strip.sin_theta, strip.cos_theta);
         let s = strip.strip.outward_sign;
-        let v = &self.wind;
-        // V·n̂ = a + b sin φ + c cos φ with n̂ = s(cos θ sin φ, cos θ cos φ, sin θ).
-        let j = wetted_arc_moments(s * v.z * sin_t, s * v.x * cos_t, s * v.y * cos_t, az);
+        let (a, b, c) = self.strip_incidence(strip);
+        let j = wetted_arc_moments(a, b, c, az);
         let (r2, r3) = (strip.power(1), strip.power(2));
         // ∫ r (r sin θ − z cos θ) dr = ∫ r (r/sin θ − ζ cos θ) dr.
         let arm = r3 / sin_t - strip.zeta * cos_t * r2;
@@ -132,6 +131,47 @@ impl NewtonianFlow {
             force: f * Vector3::new(cos_t * r2 * j.sin, cos_t * r2 * j.cos, sin_t * r2 * j.one),
             moment: f * Vector3::new(arm * j.cos, -arm * j.sin, 0.0),
         }
+    }
+
+    /// V·n̂ = a + b sin φ + c cos φ on a strip, n̂ = s(cos θ sin φ, cos θ cos φ, sin θ).
+    fn strip_incidence(&self, strip: &PreparedStrip) -> (f64, f64, f64) {
+        let (sin_t, cos_t) = (strip.sin_theta, strip.cos_theta);
+        let s = strip.strip.outward_sign;
+        let v = &self.wind;
+        (s * v.z * sin_t, s * v.x * cos_t, s * v.y * cos_t)
+    }
+
+    /// V·n̂ = σ(Vx sin φ + Vy cos φ) on a band, as (a, b, c).
+    fn band_incidence(&self, band: &CylinderBand) -> (f64, f64, f64) {
+        let sigma = if band.outward { 1.0 } else { -1.0 };
+        (0.0, sigma * self.wind.x, sigma * self.wind.y)
+    }
+
+    /// Which piece of the shadowing formulas the load is on (model.md §3.9):
+    /// one base-16 digit per strip and band ([`wetted_arc_piece`]), then one
+    /// bit per side plane, set when the plane faces the wind.
+    pub fn branch(
+        &self,
+        strips: &[&PreparedStrip],
+        bands: &[&CylinderBand],
+        faces: &[SideFace],
+        az: &Azimuths,
+    ) -> u64 {
+        let arcs = strips
+            .iter()
+            .map(|s| self.strip_incidence(s))
+            .chain(bands.iter().map(|b| self.band_incidence(b)));
+        let code = arcs.fold(0u64, |code, (a, b, c)| {
+            code.wrapping_mul(16) + wetted_arc_piece(a, b, c, az)
+        });
+        if faces.is_empty() {
+            return code;
+        }
+        // The side planes' normals, as in `checked_side_faces`.
+        let wet = |n: Vector3<f64>| u64::from(self.wind.dot(&n) < 0.0);
+        let planes =
+            wet(Vector3::new(az.cos, -az.sin, 0.0)) + 2 * wet(Vector3::new(-az.cos, -az.sin, 0.0));
+        code.wrapping_mul(4) + planes
     }
 
     /// Load on a cylindrical band (outer surface, normal ρ̂; underside,
@@ -145,8 +185,8 @@ impl NewtonianFlow {
     pub fn checked_band(&self, band: &CylinderBand, az: &Azimuths) -> Load {
         let CylinderBand { r, z0, z1, outward } = *band;
         let sigma = if outward { 1.0 } else { -1.0 };
-        // V·n̂ = σ(Vx sin φ + Vy cos φ).
-        let j = wetted_arc_moments(0.0, sigma * self.wind.x, sigma * self.wind.y, az);
+        let (a, b, c) = self.band_incidence(band);
+        let j = wetted_arc_moments(a, b, c, az);
         let length = z1 - z0;
         let z_moment = 0.5 * (z1 - z0) * (z1 + z0);
         let f = -self.k * sigma * r;
@@ -289,6 +329,17 @@ fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths) -> ArcMoments {
         }
     }
     total
+}
+
+/// The piece of [`wetted_arc_moments`] for g = a + b sin φ + c cos φ: 0 dry,
+/// 1 wet all over, or an arc with its own ends inside (−φo, φo), 2 plus a
+/// bit for each end of the range where g < 0 (the arc reaches it, clamped).
+fn wetted_arc_piece(a: f64, b: f64, c: f64, az: &Azimuths) -> u64 {
+    if (b * b + c * c).sqrt() <= a.abs() {
+        return u64::from(a < 0.0);
+    }
+    let wet_at = |(sin, cos): (f64, f64)| u64::from(a + b * sin + c * cos < 0.0);
+    2 + 4 * wet_at((-az.sin, az.cos)) + 8 * wet_at((az.sin, az.cos))
 }
 
 fn add_interval(total: &mut ArcMoments, a: f64, b: f64, c: f64, lo: f64, hi: f64, az: &Azimuths) {

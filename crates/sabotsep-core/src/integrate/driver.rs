@@ -2,6 +2,7 @@
 //! (model.md §3.3-§3.6): the stepping loop; events and output have their
 //! own modules.
 
+use super::branches::{BranchWatch, Verdict};
 use super::controller::StepControl;
 use super::estimate::ErrorRows;
 use super::events::{refine_terminal, EventTracker, Step};
@@ -12,6 +13,9 @@ use super::stepper::{rk_step, Workspace};
 use super::system::{OdeSystem, RhsError};
 use super::tableau::Tableau;
 use crate::finite::first_non_finite;
+
+/// How a step whose stage the right-hand side refused is shortened.
+const STAGE_FAILURE_SHRINK: f64 = 0.25;
 
 /// The weights of the solution carried forward.
 fn propagated(tab: &Tableau, propagate: Propagate) -> &[f64] {
@@ -62,8 +66,10 @@ pub fn solve<S: OdeSystem>(
     );
     let mut ws = Workspace::for_tableau(tab, n, opts.propagate == Propagate::Higher);
     let mut y = y0.to_vec();
+    let mut y_past = vec![0.0; n];
     let mut events = EventTracker::new(sys);
-    let interpolates = !sys.event_specs().is_empty() || opts.t_eval.is_some();
+    let mut branches = BranchWatch::start(sys, t0, y0);
+    let interpolates = !sys.event_specs().is_empty() || opts.t_eval.is_some() || branches.active();
     let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
 
     let mut t = t0;
@@ -123,8 +129,35 @@ pub fn solve<S: OdeSystem>(
         };
         let (err, worst) = match attempt.run(sys, &mut ws, t, hs, t_new, &y, &mut sol) {
             Ok(r) => r,
+            // A stage outside the model's domain (a trial state a shorter
+            // step would not reach) rejects the step; at the smallest step
+            // the right-hand side's own error is reported (model.md §3.3).
+            Err(SolveError::Rhs { .. }) if h * STAGE_FAILURE_SHRINK >= h_floor => {
+                sol.n_rejected += 1;
+                h *= STAGE_FAILURE_SHRINK;
+                continue;
+            }
             Err(error) => return Err(fail(error, sol)),
         };
+        let step = Step {
+            t,
+            t_new,
+            hs,
+            y: &y,
+        };
+        let mut verdict = Verdict::Take;
+        if err <= 1.0 && branches.active() {
+            match ws.extend(sys, t, hs, &y) {
+                Ok(evals) => sol.n_fevals += evals,
+                Err(source) => return Err(fail(SolveError::Rhs { t, source }, sol)),
+            }
+            verdict = branches.check(sys, &ws, step);
+            if let Verdict::CutAt(t_cut) = verdict {
+                sol.n_cut += 1;
+                h = (t_cut - t).abs();
+                continue;
+            }
+        }
         let (accepted, h_next) = ctl.decide(h, err);
         if opts.record_steps {
             sol.step_log.push(StepRecord {
@@ -158,18 +191,12 @@ pub fn solve<S: OdeSystem>(
         }
         sol.n_steps += 1;
 
-        if interpolates {
+        if interpolates && !branches.active() {
             match ws.extend(sys, t, hs, &y) {
                 Ok(evals) => sol.n_fevals += evals,
                 Err(source) => return Err(fail(SolveError::Rhs { t, source }, sol)),
             }
         }
-        let step = Step {
-            t,
-            t_new,
-            hs,
-            y: &y,
-        };
         let stop = events.scan(sys, &ws, step, &mut sol.events);
         out.within_step(&mut sol, &ws, step, stop.map_or(t_new, |(_, ts)| ts));
         if let Some((i, _)) = stop {
@@ -184,10 +211,21 @@ pub fn solve<S: OdeSystem>(
             };
         }
         out.reached(&mut sol, t_new, &ws.y_new);
-        t = t_new;
-        y.copy_from_slice(&ws.y_new);
-        ws.k[..n].copy_from_slice(&ws.f_new);
+        if let Verdict::TakeAndRestartAt(t_past) = verdict {
+            ws.dense(t, hs, &y, t_past, &mut y_past);
+            t = t_past;
+            y.copy_from_slice(&y_past);
+            if let Err(source) = sys.rhs(t, &y, &mut ws.k[..n]) {
+                return Err(fail(SolveError::Rhs { t, source }, sol));
+            }
+            sol.n_fevals += 1;
+        } else {
+            t = t_new;
+            y.copy_from_slice(&ws.y_new);
+            ws.k[..n].copy_from_slice(&ws.f_new);
+        }
         events.advance();
+        branches.advance();
         h = h_next;
     }
     Ok(sol)

@@ -4,6 +4,7 @@
 //! [`solve`] with an error-based step controller, dense output and event
 //! location; [`solve_fixed`] takes constant steps for convergence studies.
 
+mod branches;
 mod builtin;
 mod controller;
 mod dense;

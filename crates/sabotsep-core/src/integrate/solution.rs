@@ -36,6 +36,9 @@ pub struct Solution {
     pub status: Status,
     pub n_steps: usize,
     pub n_rejected: usize,
+    /// Steps that passed their error test but were cut short at a change of
+    /// the right-hand side's branch and taken again (model.md §3.9).
+    pub n_cut: usize,
     pub n_fevals: usize,
     pub step_log: Vec<StepRecord>,
 }
@@ -50,6 +53,7 @@ impl Solution {
             status: Status::Finished,
             n_steps: 0,
             n_rejected: 0,
+            n_cut: 0,
             n_fevals: 0,
             step_log: Vec::new(),
         }

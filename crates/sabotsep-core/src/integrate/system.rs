@@ -50,4 +50,11 @@ pub trait OdeSystem {
         &[]
     }
     fn events(&mut self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
+    /// Which smooth branch of its formulas the right-hand side takes at
+    /// (t, y), as a token; `None` (the default) for one smooth everywhere.
+    /// The solver ends a step where the token changes, so that no step
+    /// straddles a kink or a jump of f (model.md §3.9).
+    fn branch(&mut self, _t: f64, _y: &[f64]) -> Option<u64> {
+        None
+    }
 }

@@ -120,6 +120,8 @@ struct RegimeLoads {
     /// the interaction radial force, N (model.md §7.4).
     switch_margin: f64,
     interaction_fy: f64,
+    /// The smooth piece of the regime's load formulas (model.md §3.9).
+    branch: u64,
 }
 
 fn petal_loads(
@@ -135,6 +137,7 @@ fn petal_loads(
             underside: None,
             switch_margin: f64::NAN,
             interaction_fy: f64::NAN,
+            branch: petal::branch(p, regime, s)?,
         });
     }
     let wind = petal::wind_body(p, s);
@@ -155,10 +158,16 @@ fn petal_loads(
         underside: Some(interaction.underside),
         switch_margin: acting.force.y - newtonian.force.y,
         interaction_fy: acting.force.y,
+        branch: interaction.branch.token(),
     })
 }
 
 // ---------------------------------------------------------------- the system
+
+/// FNV-1a's 64-bit constants: the petals' branch tokens folded so that a
+/// change of any one changes the whole.
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0100_0000_01b3;
 
 /// One petal at one evaluation.
 #[derive(Debug, Clone)]
@@ -598,6 +607,15 @@ impl OdeSystem for AsymmetricSystem<'_> {
 
     fn event_specs(&self) -> &[EventSpec] {
         &self.specs
+    }
+
+    /// Every petal's load branch (model.md §3.9), folded into one token.
+    fn branch(&mut self, t: f64, y: &[f64]) -> Option<u64> {
+        let Ok(e) = self.evaluate(t, y) else {
+            return Some(u64::MAX);
+        };
+        let fold = |code: u64, pe: &PetalEval| (code ^ pe.loads.branch).wrapping_mul(FNV_PRIME);
+        Some(e.petals.iter().fold(FNV_OFFSET, fold))
     }
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {

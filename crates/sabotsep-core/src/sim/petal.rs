@@ -142,6 +142,20 @@ pub fn newtonian_cg(problem: &Problem, s: &impl Placement) -> Result<Load, AeroE
     Ok(load.moved(&Vector3::zeros(), &problem.geometry.cg))
 }
 
+/// Which smooth piece of a regime's load formulas the petal is on
+/// (model.md §3.9): the interaction load's switches, or the Newtonian
+/// shadowing's.
+pub fn branch(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<u64, AeroError> {
+    match regime {
+        Regime::Interaction => Ok(interaction_cg(problem, s)?.0.branch.token()),
+        Regime::FreeFlight => problem.free_surfaces.branch(
+            problem.newtonian,
+            problem.flow.free.density,
+            &wind_body(problem, s),
+        ),
+    }
+}
+
 /// The load of one regime about the cg: only that model is evaluated.
 pub fn acting(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<Load, AeroError> {
     match regime {

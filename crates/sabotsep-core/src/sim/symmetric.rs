@@ -245,6 +245,20 @@ impl OdeSystem for FreePhase<'_> {
         &self.specs
     }
 
+    /// The acting load's branch (model.md §3.9); a state the loads refuse
+    /// is a branch of its own.
+    fn branch(&mut self, _t: f64, y: &[f64]) -> Option<u64> {
+        let branch = match self.p.attitude {
+            AttitudeForm::Planar => PlanarBody::from_state(y)
+                .map_err(rhs_err)
+                .and_then(|b| petal::branch(self.p, self.regime, &b).map_err(rhs_err)),
+            _ => self
+                .body(y)
+                .and_then(|b| petal::branch(self.p, self.regime, &b).map_err(rhs_err)),
+        };
+        Some(branch.unwrap_or(u64::MAX))
+    }
+
     fn events(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
         let body = self.body(y);
         let clearance = body
