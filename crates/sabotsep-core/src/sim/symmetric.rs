@@ -120,6 +120,8 @@ pub struct FreePhase<'a> {
     /// What holds the petal on the rod; `None` off it.
     contact: Option<ContactModel>,
     specs: Vec<EventSpec>,
+    /// Report the load's branch to the solver (model.md §3.9).
+    branches: bool,
 }
 
 impl<'a> FreePhase<'a> {
@@ -134,14 +136,17 @@ impl<'a> FreePhase<'a> {
             regime,
             contact,
             specs: phase_events(regime, contact),
+            branches: true,
         }
     }
 
-    /// The same right-hand side as a plain ODE, without the phase's events:
-    /// what an outside integrator (SciPy, for the benchmark) is handed.
+    /// The same right-hand side as a plain ODE, without the phase's events
+    /// or its branches: what an outside integrator (SciPy, for the
+    /// benchmark) is handed.
     pub fn without_events(p: &'a Problem, regime: Regime, on_rod: bool) -> Self {
         Self {
             specs: Vec::new(),
+            branches: false,
             ..Self::new(p, regime, on_rod)
         }
     }
@@ -248,6 +253,9 @@ impl OdeSystem for FreePhase<'_> {
     /// The acting load's branch (model.md §3.9); a state the loads refuse
     /// is a branch of its own.
     fn branch(&mut self, _t: f64, y: &[f64]) -> Option<u64> {
+        if !self.branches {
+            return None;
+        }
         let branch = match self.p.attitude {
             AttitudeForm::Planar => PlanarBody::from_state(y)
                 .map_err(rhs_err)
