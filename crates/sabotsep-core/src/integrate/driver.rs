@@ -44,191 +44,310 @@ pub fn solve<S: OdeSystem>(
     y0: &[f64],
     opts: &Options,
 ) -> Result<Solution, Box<SolveFailure>> {
-    let n = sys.dim();
-    let mut sol = Solution::empty(n);
     let fail = |error: SolveError, partial: Solution| Box::new(SolveFailure { error, partial });
-    if let Err(e) = validate(n, t_span, y0, opts) {
-        return Err(fail(e, sol));
-    }
-    let (t0, t_end) = t_span;
-    let dir = (t_end - t0).signum();
-    let w = propagated(tab, opts.propagate).to_vec();
-    let e = ErrorRows::new(tab, opts.propagate);
-    let fsal_reuse = tab.last_stage_is_end(&w);
-    let h_max = step_cap(tab, opts, t_span);
-    let mut ctl = StepControl::new(
-        opts.controller,
-        opts.exponent,
-        e.order(tab),
-        opts.safety,
-        opts.fac_min,
-        opts.fac_max,
-    );
-    let mut ws = Workspace::for_tableau(tab, n, opts.propagate == Propagate::Higher);
-    let mut y = y0.to_vec();
-    let mut y_past = vec![0.0; n];
-    let mut events = EventTracker::new(sys);
-    let mut branches = BranchWatch::start(sys, t0, y0);
-    let interpolates = !sys.event_specs().is_empty() || opts.t_eval.is_some() || branches.active();
-    let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
-
-    let mut t = t0;
-    if let Err(source) = sys.rhs(t, &y, &mut ws.k[..n]) {
-        return Err(fail(SolveError::Rhs { t, source }, sol));
-    }
-    sol.n_fevals += 1;
-    if let Some(i) = first_non_finite(&ws.k[..n]) {
-        let error = SolveError::NonFinite {
-            t,
-            h: 0.0,
-            component: i,
+    let mut run = Run::start(sys, tab, t_span, y0, opts).map_err(|(e, sol)| fail(e, sol))?;
+    while run.remains() {
+        let stopped = match run.attempt(sys) {
+            Ok(Tried::Again) => Ok(false),
+            Ok(Tried::Passed(step)) => run.take(sys, step),
+            Err(error) => Err(error),
         };
-        return Err(fail(error, sol));
-    }
-    events.start(sys, t, &y);
-    out.start(&mut sol, t, &y);
-
-    let mut h = match opts.h0 {
-        Some(h0) => h0,
-        None => match initial_step(sys, e.order(tab), t0, dir, &y, opts, &mut ws) {
-            Ok(h) => {
-                sol.n_fevals += 1;
-                h
-            }
-            Err(source) => return Err(fail(SolveError::Rhs { t, source }, sol)),
-        },
-    }
-    .min(h_max);
-    let mut attempts = 0usize;
-
-    while (t_end - t) * dir > 0.0 {
-        let h_floor = opts.h_min.max(16.0 * f64::EPSILON * t.abs());
-        if attempts >= opts.max_steps {
-            let error = SolveError::MaxSteps {
-                t,
-                h,
-                max_steps: opts.max_steps,
-            };
-            return Err(fail(error, sol));
+        match stopped {
+            Ok(false) => {}
+            Ok(true) => break,
+            Err(error) => return Err(fail(error, run.sol)),
         }
-        attempts += 1;
-        h = h.min(h_max).max(h_floor);
-        let remaining = (t_end - t).abs();
+    }
+    Ok(run.sol)
+}
+
+/// How a step attempt ended.
+enum Tried {
+    /// Rejected, or cut at a branch switch: try again with the new `h`.
+    Again,
+    /// Passed its error test: to be taken.
+    Passed(Passed),
+}
+
+/// A step that passed: its end, signed size, the next step's size and what
+/// the branch check said.
+#[derive(Clone, Copy)]
+struct Passed {
+    t_new: f64,
+    hs: f64,
+    h_next: f64,
+    verdict: Verdict,
+}
+
+/// An adaptive solve in progress: the stepping state, the controller, and
+/// the watchers (events, branches, output) that act on accepted steps.
+struct Run<'a> {
+    tab: &'a Tableau,
+    opts: &'a Options,
+    w: Vec<f64>,
+    e: ErrorRows,
+    fsal_reuse: bool,
+    h_max: f64,
+    t_end: f64,
+    dir: f64,
+    ctl: StepControl,
+    ws: Workspace,
+    t: f64,
+    y: Vec<f64>,
+    h: f64,
+    attempts: usize,
+    /// The state past a branch switch a step restarts from.
+    y_past: Vec<f64>,
+    events: EventTracker,
+    branches: BranchWatch,
+    /// Accepted steps need dense output (events, `t_eval` or branches).
+    interpolates: bool,
+    out: Output<'a>,
+    sol: Solution,
+}
+
+impl<'a> Run<'a> {
+    /// Check the inputs, evaluate f at the start, record the initial point
+    /// and choose the first step.
+    fn start<S: OdeSystem>(
+        sys: &mut S,
+        tab: &'a Tableau,
+        t_span: (f64, f64),
+        y0: &[f64],
+        opts: &'a Options,
+    ) -> Result<Self, (SolveError, Solution)> {
+        let n = sys.dim();
+        let mut sol = Solution::empty(n);
+        if let Err(e) = validate(n, t_span, y0, opts) {
+            return Err((e, sol));
+        }
+        let (t0, t_end) = t_span;
+        let dir = (t_end - t0).signum();
+        let w = propagated(tab, opts.propagate).to_vec();
+        let e = ErrorRows::new(tab, opts.propagate);
+        let ctl = StepControl::new(
+            opts.controller,
+            opts.exponent,
+            e.order(tab),
+            opts.safety,
+            opts.fac_min,
+            opts.fac_max,
+        );
+        let mut ws = Workspace::for_tableau(tab, n, opts.propagate == Propagate::Higher);
+        let mut events = EventTracker::new(sys);
+        let branches = BranchWatch::start(sys, t0, y0);
+        let interpolates =
+            !sys.event_specs().is_empty() || opts.t_eval.is_some() || branches.active();
+        let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
+
+        if let Err(source) = sys.rhs(t0, y0, &mut ws.k[..n]) {
+            return Err((SolveError::Rhs { t: t0, source }, sol));
+        }
+        sol.n_fevals += 1;
+        if let Some(i) = first_non_finite(&ws.k[..n]) {
+            let error = SolveError::NonFinite {
+                t: t0,
+                h: 0.0,
+                component: i,
+            };
+            return Err((error, sol));
+        }
+        events.start(sys, t0, y0);
+        out.start(&mut sol, t0, y0);
+
+        let h_max = step_cap(tab, opts, t_span);
+        let h = match opts.h0 {
+            Some(h0) => h0,
+            None => match initial_step(sys, e.order(tab), t0, dir, y0, opts, &mut ws) {
+                Ok(h) => {
+                    sol.n_fevals += 1;
+                    h
+                }
+                Err(source) => return Err((SolveError::Rhs { t: t0, source }, sol)),
+            },
+        }
+        .min(h_max);
+        Ok(Self {
+            tab,
+            opts,
+            fsal_reuse: tab.last_stage_is_end(&w),
+            w,
+            e,
+            h_max,
+            t_end,
+            dir,
+            ctl,
+            ws,
+            t: t0,
+            y: y0.to_vec(),
+            h,
+            attempts: 0,
+            y_past: vec![0.0; n],
+            events,
+            branches,
+            interpolates,
+            out,
+            sol,
+        })
+    }
+
+    fn remains(&self) -> bool {
+        (self.t_end - self.t) * self.dir > 0.0
+    }
+
+    /// One step attempt from (t, y) with the current h: its error test, the
+    /// branch check and the controller's decision (model.md §3.3, §3.4, §3.9).
+    fn attempt<S: OdeSystem>(&mut self, sys: &mut S) -> Result<Tried, SolveError> {
+        let (t, opts) = (self.t, self.opts);
+        let h_floor = opts.h_min.max(16.0 * f64::EPSILON * t.abs());
+        if self.attempts >= opts.max_steps {
+            return Err(SolveError::MaxSteps {
+                t,
+                h: self.h,
+                max_steps: opts.max_steps,
+            });
+        }
+        self.attempts += 1;
+        let mut h = self.h.min(self.h_max).max(h_floor);
+        let remaining = (self.t_end - t).abs();
         let last = h >= remaining;
         if last {
             h = remaining;
         }
-        let hs = dir * h; // signed step
-        let t_new = if last { t_end } else { t + hs };
+        let hs = self.dir * h; // signed step
+        let t_new = if last { self.t_end } else { t + hs };
         let attempt = Attempt {
-            tab,
-            w: &w,
-            e: &e,
-            fsal_reuse,
+            tab: self.tab,
+            w: &self.w,
+            e: &self.e,
+            fsal_reuse: self.fsal_reuse,
             opts,
         };
-        let (err, worst) = match attempt.run(sys, &mut ws, t, hs, t_new, &y, &mut sol) {
+        let tried = attempt.run(sys, &mut self.ws, t, hs, t_new, &self.y, &mut self.sol);
+        let (err, worst) = match tried {
             Ok(r) => r,
             // A stage outside the model's domain (a trial state a shorter
             // step would not reach) rejects the step; at the smallest step
             // the right-hand side's own error is reported (model.md §3.3).
             Err(SolveError::Rhs { .. }) if h * STAGE_FAILURE_SHRINK >= h_floor => {
-                sol.n_rejected += 1;
-                h *= STAGE_FAILURE_SHRINK;
-                continue;
+                self.sol.n_rejected += 1;
+                self.h = h * STAGE_FAILURE_SHRINK;
+                return Ok(Tried::Again);
             }
-            Err(error) => return Err(fail(error, sol)),
-        };
-        let step = Step {
-            t,
-            t_new,
-            hs,
-            y: &y,
+            Err(error) => return Err(error),
         };
         let mut verdict = Verdict::Take;
-        if err <= 1.0 && branches.active() {
-            match ws.extend(sys, t, hs, &y) {
-                Ok(evals) => sol.n_fevals += evals,
-                Err(source) => return Err(fail(SolveError::Rhs { t, source }, sol)),
-            }
-            verdict = branches.check(sys, &ws, step);
+        if err <= 1.0 && self.branches.active() {
+            self.sol.n_fevals += self
+                .ws
+                .extend(sys, t, hs, &self.y)
+                .map_err(|source| SolveError::Rhs { t, source })?;
+            let step = Step {
+                t,
+                t_new,
+                hs,
+                y: &self.y,
+            };
+            verdict = self.branches.check(sys, &self.ws, step);
             if let Verdict::CutAt(t_cut) = verdict {
-                sol.n_cut += 1;
-                h = (t_cut - t).abs();
-                continue;
+                self.sol.n_cut += 1;
+                self.h = (t_cut - t).abs();
+                return Ok(Tried::Again);
             }
         }
-        let (accepted, h_next) = ctl.decide(h, err);
+        let (accepted, h_next) = self.ctl.decide(h, err);
         if opts.record_steps {
-            sol.step_log.push(StepRecord {
+            self.sol.step_log.push(StepRecord {
                 t,
                 dt: hs,
                 err_norm: err,
                 accepted,
             });
         }
-        if !accepted {
-            sol.n_rejected += 1;
-            if h_next < h_floor {
-                let error = if err.is_finite() {
-                    SolveError::StepTooSmall {
-                        t,
-                        h: h_next,
-                        h_min: h_floor,
-                        component: worst,
-                    }
-                } else {
-                    SolveError::NonFinite {
-                        t,
-                        h: h_next,
-                        component: worst,
-                    }
-                };
-                return Err(fail(error, sol));
-            }
-            h = h_next;
-            continue;
+        if accepted {
+            return Ok(Tried::Passed(Passed {
+                t_new,
+                hs,
+                h_next,
+                verdict,
+            }));
         }
-        sol.n_steps += 1;
-
-        if interpolates && !branches.active() {
-            match ws.extend(sys, t, hs, &y) {
-                Ok(evals) => sol.n_fevals += evals,
-                Err(source) => return Err(fail(SolveError::Rhs { t, source }, sol)),
-            }
-        }
-        let stop = events.scan(sys, &ws, step, &mut sol.events);
-        out.within_step(&mut sol, &ws, step, stop.map_or(t_new, |(_, ts)| ts));
-        if let Some((i, _)) = stop {
-            let refined = refine_terminal(sys, tab, step, &w, &e, &mut ws, i, events.bracket(i));
-            return match refined {
-                Ok((t_ev, evals)) => {
-                    sol.n_fevals += evals;
-                    stop_at_terminal(&mut sol, &out, i, t_ev, &ws.y_new);
-                    Ok(sol)
+        self.sol.n_rejected += 1;
+        if h_next < h_floor {
+            return Err(if err.is_finite() {
+                SolveError::StepTooSmall {
+                    t,
+                    h: h_next,
+                    h_min: h_floor,
+                    component: worst,
                 }
-                Err((t_bad, source)) => Err(fail(SolveError::Rhs { t: t_bad, source }, sol)),
-            };
+            } else {
+                SolveError::NonFinite {
+                    t,
+                    h: h_next,
+                    component: worst,
+                }
+            });
         }
-        out.reached(&mut sol, t_new, &ws.y_new);
-        if let Verdict::TakeAndRestartAt(t_past) = verdict {
-            ws.dense(t, hs, &y, t_past, &mut y_past);
-            t = t_past;
-            y.copy_from_slice(&y_past);
-            if let Err(source) = sys.rhs(t, &y, &mut ws.k[..n]) {
-                return Err(fail(SolveError::Rhs { t, source }, sol));
-            }
-            sol.n_fevals += 1;
-        } else {
-            t = t_new;
-            y.copy_from_slice(&ws.y_new);
-            ws.k[..n].copy_from_slice(&ws.f_new);
-        }
-        events.advance();
-        branches.advance();
-        h = h_next;
+        self.h = h_next;
+        Ok(Tried::Again)
     }
-    Ok(sol)
+
+    /// Take a step that passed: its events and output rows on the dense
+    /// output, then move to its end (or past a branch switch). Returns
+    /// whether a terminal event ended the solve.
+    fn take<S: OdeSystem>(&mut self, sys: &mut S, p: Passed) -> Result<bool, SolveError> {
+        let (t, n) = (self.t, self.ws.n);
+        let Passed {
+            t_new,
+            hs,
+            h_next,
+            verdict,
+        } = p;
+        self.sol.n_steps += 1;
+        if self.interpolates && !self.branches.active() {
+            self.sol.n_fevals += self
+                .ws
+                .extend(sys, t, hs, &self.y)
+                .map_err(|source| SolveError::Rhs { t, source })?;
+        }
+        let step = Step {
+            t,
+            t_new,
+            hs,
+            y: &self.y,
+        };
+        let stop = self.events.scan(sys, &self.ws, step, &mut self.sol.events);
+        let t_out_end = stop.map_or(t_new, |(_, ts)| ts);
+        self.out
+            .within_step(&mut self.sol, &self.ws, step, t_out_end);
+        if let Some((i, _)) = stop {
+            let bracket = self.events.bracket(i);
+            let (tab, w, e) = (self.tab, &self.w, &self.e);
+            let refined = refine_terminal(sys, tab, step, w, e, &mut self.ws, i, bracket);
+            let (t_ev, evals) = refined.map_err(|(t, source)| SolveError::Rhs { t, source })?;
+            self.sol.n_fevals += evals;
+            stop_at_terminal(&mut self.sol, &self.out, i, t_ev, &self.ws.y_new);
+            return Ok(true);
+        }
+        self.out.reached(&mut self.sol, t_new, &self.ws.y_new);
+        if let Verdict::TakeAndRestartAt(t_past) = verdict {
+            self.ws.dense(t, hs, &self.y, t_past, &mut self.y_past);
+            self.t = t_past;
+            self.y.copy_from_slice(&self.y_past);
+            sys.rhs(self.t, &self.y, &mut self.ws.k[..n])
+                .map_err(|source| SolveError::Rhs { t: t_past, source })?;
+            self.sol.n_fevals += 1;
+        } else {
+            self.t = t_new;
+            self.y.copy_from_slice(&self.ws.y_new);
+            self.ws.k[..n].copy_from_slice(&self.ws.f_new);
+        }
+        self.events.advance();
+        self.branches.advance();
+        self.h = h_next;
+        Ok(false)
+    }
 }
 
 /// What one step attempt needs besides the state.
