@@ -45,7 +45,7 @@ pub fn solve<S: OdeSystem>(
     opts: &Options,
 ) -> Result<Solution, Box<SolveFailure>> {
     let fail = |error: SolveError, partial: Solution| Box::new(SolveFailure { error, partial });
-    let mut run = Run::start(sys, tab, t_span, y0, opts).map_err(|(e, sol)| fail(e, sol))?;
+    let mut run = Run::start(sys, tab, t_span, y0, opts)?;
     while run.remains() {
         let stopped = match run.attempt(sys) {
             Ok(Tried::Again) => Ok(false),
@@ -115,11 +115,12 @@ impl<'a> Run<'a> {
         t_span: (f64, f64),
         y0: &[f64],
         opts: &'a Options,
-    ) -> Result<Self, (SolveError, Solution)> {
+    ) -> Result<Self, Box<SolveFailure>> {
+        let fail = |error: SolveError, partial: Solution| Box::new(SolveFailure { error, partial });
         let n = sys.dim();
         let mut sol = Solution::empty(n);
         if let Err(e) = validate(n, t_span, y0, opts) {
-            return Err((e, sol));
+            return Err(fail(e, sol));
         }
         let (t0, t_end) = t_span;
         let dir = (t_end - t0).signum();
@@ -141,7 +142,7 @@ impl<'a> Run<'a> {
         let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
 
         if let Err(source) = sys.rhs(t0, y0, &mut ws.k[..n]) {
-            return Err((SolveError::Rhs { t: t0, source }, sol));
+            return Err(fail(SolveError::Rhs { t: t0, source }, sol));
         }
         sol.n_fevals += 1;
         if let Some(i) = first_non_finite(&ws.k[..n]) {
@@ -150,7 +151,7 @@ impl<'a> Run<'a> {
                 h: 0.0,
                 component: i,
             };
-            return Err((error, sol));
+            return Err(fail(error, sol));
         }
         events.start(sys, t0, y0);
         out.start(&mut sol, t0, y0);
@@ -163,7 +164,7 @@ impl<'a> Run<'a> {
                     sol.n_fevals += 1;
                     h
                 }
-                Err(source) => return Err((SolveError::Rhs { t: t0, source }, sol)),
+                Err(source) => return Err(fail(SolveError::Rhs { t: t0, source }, sol)),
             },
         }
         .min(h_max);
