@@ -1,15 +1,8 @@
 //! Finiteness of whole vectors, checked at every stage of every trajectory.
 
-/// Index of the first non-finite entry. v·0 is 0 for finite v and NaN for
-/// ±∞ or NaN, so one branch-free sum answers the common case (all finite);
-/// the scan runs only when it is not.
-#[inline]
+/// Index of the first non-finite entry.
 pub(crate) fn first_non_finite(v: &[f64]) -> Option<usize> {
-    if !v.iter().fold(0.0, |sum, x| sum + x * 0.0).is_nan() {
-        None
-    } else {
-        v.iter().position(|x| !x.is_finite())
-    }
+    v.iter().position(|x| !x.is_finite())
 }
 
 #[cfg(test)]

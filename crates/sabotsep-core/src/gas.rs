@@ -57,68 +57,6 @@ pub enum ShockBranch {
     Strong,
 }
 
-/// A power x^e with an exponent of a perfect gas, γ/(γ−1), 1/(γ−1),
-/// (γ+1)/(2(γ−1)) (model.md §2.1), sorted once. For the usual γ (1.4, 5/3,
-/// 1.2) these exponents are multiples of ½, and an integer power of x times
-/// √x is several times cheaper than `powf` and as accurate; they are taken
-/// so when e is within 1e-9 of such a multiple (γ = 1.4 is
-/// 1.3999999999999999 in binary).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum GasExponent {
-    /// x^k.
-    Whole(i32),
-    /// x^k · √x.
-    HalfOver(i32),
-    /// x^e by `powf`.
-    Real(f64),
-}
-
-impl GasExponent {
-    pub(crate) fn new(e: f64) -> Self {
-        let twice = 2.0 * e;
-        let n = twice.round();
-        if (twice - n).abs() > 1e-9 || n.abs() > 32.0 {
-            return Self::Real(e);
-        }
-        let n = n as i32;
-        if n % 2 == 0 {
-            Self::Whole(n / 2)
-        } else {
-            Self::HalfOver(n.div_euclid(2))
-        }
-    }
-
-    pub(crate) fn pow(self, x: f64) -> f64 {
-        match self {
-            Self::Whole(k) => int_pow(x, k),
-            // x^k and √x are independent: their latencies overlap.
-            Self::HalfOver(k) => int_pow(x, k) * x.sqrt(),
-            Self::Real(e) => x.powf(e),
-        }
-    }
-}
-
-/// x^k with the small powers multiplied out in line: the same products as
-/// `powi`'s repeated squaring, which is a library call.
-fn int_pow(x: f64, k: i32) -> f64 {
-    match k {
-        1 => x,
-        2 => x * x,
-        3 => x * (x * x),
-        _ => x.powi(k),
-    }
-}
-
-trait GasPow {
-    fn gas_pow(self, e: f64) -> Self;
-}
-
-impl GasPow for f64 {
-    fn gas_pow(self, e: f64) -> f64 {
-        GasExponent::new(e).pow(self)
-    }
-}
-
 fn check_gamma(gamma: f64) -> Result<(), GasError> {
     if gamma.is_finite() && gamma > 1.0 {
         Ok(())
@@ -156,19 +94,19 @@ pub fn stagnation_temperature_ratio(mach: f64, gamma: f64) -> Result<f64, GasErr
 
 /// p0/p = (T0/T)^(γ/(γ−1)).
 pub fn stagnation_pressure_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
-    Ok(stagnation_temperature_ratio(mach, gamma)?.gas_pow(gamma / (gamma - 1.0)))
+    Ok(stagnation_temperature_ratio(mach, gamma)?.powf(gamma / (gamma - 1.0)))
 }
 
 /// ρ0/ρ = (T0/T)^(1/(γ−1)).
 pub fn stagnation_density_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
-    Ok(stagnation_temperature_ratio(mach, gamma)?.gas_pow(1.0 / (gamma - 1.0)))
+    Ok(stagnation_temperature_ratio(mach, gamma)?.powf(1.0 / (gamma - 1.0)))
 }
 
 /// A/A* = (1/M) [2/(γ+1) (1 + (γ−1)/2 M²)]^((γ+1)/(2(γ−1))); infinite at M = 0.
 pub fn area_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
     let t0_t = stagnation_temperature_ratio(mach, gamma)?;
     let e = (gamma + 1.0) / (2.0 * (gamma - 1.0));
-    Ok((2.0 * t0_t / (gamma + 1.0)).gas_pow(e) / mach)
+    Ok((2.0 * t0_t / (gamma + 1.0)).powf(e) / mach)
 }
 
 /// A/A* and its derivative d(A/A*)/dM = (A/A*)(M² − 1)/(M (1 + (γ−1)/2 M²)),
@@ -176,7 +114,7 @@ pub fn area_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
 fn area_ratio_and_slope(mach: f64, gamma: f64) -> (f64, f64) {
     let t0_t = 1.0 + 0.5 * (gamma - 1.0) * mach * mach;
     let e = (gamma + 1.0) / (2.0 * (gamma - 1.0));
-    let r = (2.0 * t0_t / (gamma + 1.0)).gas_pow(e) / mach;
+    let r = (2.0 * t0_t / (gamma + 1.0)).powf(e) / mach;
     (r, r * (mach * mach - 1.0) / (mach * t0_t))
 }
 
@@ -265,9 +203,9 @@ pub fn sonic_ratios(gamma: f64) -> Result<SonicRatios, GasError> {
     check_gamma(gamma)?;
     let t = 2.0 / (gamma + 1.0);
     Ok(SonicRatios {
-        pressure: t.gas_pow(gamma / (gamma - 1.0)),
+        pressure: t.powf(gamma / (gamma - 1.0)),
         temperature: t,
-        density: t.gas_pow(1.0 / (gamma - 1.0)),
+        density: t.powf(1.0 / (gamma - 1.0)),
     })
 }
 
@@ -303,7 +241,7 @@ fn normal_jump(mn: f64, gamma: f64) -> ShockJump {
     let rho2_rho1 = (g + 1.0) * m2 / ((g - 1.0) * m2 + 2.0);
     let t2_t1 = p2_p1 / rho2_rho1;
     // p02/p01 = (ρ2/ρ1)^(γ/(γ−1)) (p1/p2)^(1/(γ−1)).
-    let p02_p01 = rho2_rho1.gas_pow(g / (g - 1.0)) * p2_p1.gas_pow(-1.0 / (g - 1.0));
+    let p02_p01 = rho2_rho1.powf(g / (g - 1.0)) * p2_p1.powf(-1.0 / (g - 1.0));
     ShockJump {
         mach2,
         p2_p1,
@@ -330,7 +268,7 @@ pub fn pitot_pressure_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
     let a = 0.5 * (g + 1.0) * m2;
     let b = (g + 1.0) / (2.0 * g * m2 - (g - 1.0));
     // a^(γ/(γ−1)) b^(1/(γ−1)) = a (a b)^(1/(γ−1)): one power instead of two.
-    Ok(a * (a * b).gas_pow(1.0 / (g - 1.0)))
+    Ok(a * (a * b).powf(1.0 / (g - 1.0)))
 }
 
 /// Modified-Newtonian Cp_max = (p02/p∞ − 1)/(γM²/2) (model.md §2.3).
@@ -452,8 +390,8 @@ pub struct ShockStream {
     /// sin θ_max.
     sin_max: f64,
     /// 1/(γ−1) and γ/(γ−1), the pitot and isentropic stagnation powers.
-    pitot_power: GasExponent,
-    isentropic_power: GasExponent,
+    pitot_power: f64,
+    isentropic_power: f64,
     /// The weak branch's sin²β against sin²θ, seeding a Newton step at
     /// every stage (unused unless built by `with_weak_table`).
     weak_seeds: weak_seed::SeedTable,
@@ -476,8 +414,8 @@ impl ShockStream {
             x_max: max.beta.sin().powi(2),
             x_min: 1.0 / m2,
             sin_max: max.deflection.sin(),
-            pitot_power: GasExponent::new(1.0 / (g - 1.0)),
-            isentropic_power: GasExponent::new(g / (g - 1.0)),
+            pitot_power: 1.0 / (g - 1.0),
+            isentropic_power: g / (g - 1.0),
             weak_seeds: weak_seed::SeedTable::unused(),
         })
     }
@@ -604,10 +542,10 @@ impl ShockStream {
             // b = (γ+1)/(2γM2² − (γ−1)), so a b = (γ+1)²/2 · P/(2γP − (γ−1)Q).
             let a = 0.5 * (g + 1.0) * p / q;
             let ab = 0.5 * (g + 1.0) * (g + 1.0) * p / (2.0 * g * p - (g - 1.0) * q);
-            a * self.pitot_power.pow(ab)
+            a * ab.powf(self.pitot_power)
         } else {
             // Isentropic: (1 + (γ−1)/2 M2²)^(γ/(γ−1)).
-            self.isentropic_power.pow(1.0 + 0.5 * (g - 1.0) * p / q)
+            (1.0 + 0.5 * (g - 1.0) * p / q).powf(self.isentropic_power)
         };
         Ok((p2_p1, p2_p1 * p0_p2))
     }

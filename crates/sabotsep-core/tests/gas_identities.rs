@@ -332,8 +332,8 @@ proptest! {
 
     #[test]
     fn pitot_matches_powf_for_any_gamma(m in 1.0f64..30.0, pick in 0usize..5) {
-        // Exponents that are multiples of ½ take integer powers of √x (γ = 1.4,
-        // 5/3, 1.2); the rest powf. Both against eq. 44 written with powf.
+        // Gases whose exponents are multiples of ½ (γ = 1.4, 5/3, 1.2) and
+        // others, against eq. 44 written as its two powers.
         let g = [1.4, 5.0 / 3.0, 1.2, 1.3, 1.37][pick];
         let m2 = m * m;
         let reference = (0.5 * (g + 1.0) * m2).powf(g / (g - 1.0))

@@ -591,19 +591,6 @@ impl UndersideModel {
         Ok(())
     }
 
-    /// All of `check_inputs` at once, without naming the failure.
-    fn inputs_pass(&self, inp: &UndersideInputs) -> bool {
-        let finite_positive = |x: f64| x > 0.0 && x < f64::INFINITY;
-        (inp.freestream_mach >= 1.0 && inp.freestream_mach < f64::INFINITY)
-            & finite_positive(inp.length)
-            & finite_positive(inp.scoop_stagnation_pressure)
-            & finite_positive(inp.corner_height)
-            & (inp.pitch.cos > 0.0 && inp.pitch.sin.is_finite())
-            & finite_positive(inp.inlet_gap)
-            & finite_positive(inp.exit_gap)
-            & (self.pulse_factor >= 0.0 && self.pulse_factor < f64::INFINITY)
-    }
-
     /// `solve` with the corner expansion computed beforehand for the same
     /// θf, γ and M∞ (the result is the same; only the cost differs).
     pub fn solve_with(
@@ -611,11 +598,7 @@ impl UndersideModel {
         inp: &UndersideInputs,
         prepared: Option<&CornerExpansion>,
     ) -> Result<UndersideSolution, UndersideError> {
-        // Every stage passes: one combined test, and the named checks only
-        // when it fails, to say which input is wrong.
-        if !self.inputs_pass(inp) {
-            self.check_inputs(inp)?;
-        }
+        self.check_inputs(inp)?;
         let choked = match self.choking {
             ChokingJudgement::ExitNarrowerThanInlet => inp.exit_gap < inp.inlet_gap,
             ChokingJudgement::Never => false,
@@ -673,54 +656,6 @@ impl UndersideModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_combined_input_test_agrees_with_the_named_checks() {
-        let good = UndersideInputs {
-            freestream_mach: 7.6,
-            gamma: 1.4,
-            scoop_stagnation_pressure: 3.8e6,
-            theta_f_inner: 2.8,
-            corner_height: 0.003,
-            pitch: Pitch::new(0.05),
-            length: 0.08,
-            inlet_gap: 0.003,
-            exit_gap: 0.004,
-        };
-        let odd = [
-            0.0,
-            -1.0,
-            0.5,
-            1.0,
-            2.0,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ];
-        let model = UndersideModel::default();
-        let agree = |m: &UndersideModel, inp: &UndersideInputs| {
-            assert_eq!(m.inputs_pass(inp), m.check_inputs(inp).is_ok(), "{inp:?}");
-        };
-        agree(&model, &good);
-        for &v in &odd {
-            for field in 0..7 {
-                let mut inp = good;
-                match field {
-                    0 => inp.freestream_mach = v,
-                    1 => inp.length = v,
-                    2 => inp.scoop_stagnation_pressure = v,
-                    3 => inp.corner_height = v,
-                    4 => inp.pitch = Pitch::new(v),
-                    5 => inp.inlet_gap = v,
-                    _ => inp.exit_gap = v,
-                }
-                agree(&model, &inp);
-            }
-            let mut m = model;
-            m.pulse_factor = v;
-            agree(&m, &good);
-        }
-    }
 
     #[test]
     fn triangle_peaks_halfway() {

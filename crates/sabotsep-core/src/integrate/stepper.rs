@@ -219,37 +219,12 @@ fn combine(out: &mut [f64], k: &[f64], h: f64, e: &[f64], terms: &mut Vec<(usize
 }
 
 /// out += Σ_t c_t k_{j_t} for `terms` = [(j_t, c_t)], k stage-major with
-/// rows of out's length. The terms are added in order, so each component is
-/// rounded exactly as adding them one at a time; taking up to four per pass
-/// over the vector saves the passes' overhead (model.md §3.1).
+/// rows of out's length, the terms added in order (model.md §3.1).
 fn add_terms(out: &mut [f64], k: &[f64], terms: &[(usize, f64)]) {
     let n = out.len();
-    let row = |j: usize| &k[j * n..(j + 1) * n];
-    for chunk in terms.chunks(4) {
-        match *chunk {
-            [(j0, c0), (j1, c1), (j2, c2), (j3, c3)] => {
-                let rows = row(j0).iter().zip(row(j1)).zip(row(j2)).zip(row(j3));
-                for (o, (((a, b), c), d)) in out.iter_mut().zip(rows) {
-                    *o = *o + c0 * a + c1 * b + c2 * c + c3 * d;
-                }
-            }
-            [(j0, c0), (j1, c1), (j2, c2)] => {
-                let rows = row(j0).iter().zip(row(j1)).zip(row(j2));
-                for (o, ((a, b), c)) in out.iter_mut().zip(rows) {
-                    *o = *o + c0 * a + c1 * b + c2 * c;
-                }
-            }
-            [(j0, c0), (j1, c1)] => {
-                for (o, (a, b)) in out.iter_mut().zip(row(j0).iter().zip(row(j1))) {
-                    *o = *o + c0 * a + c1 * b;
-                }
-            }
-            [(j0, c0)] => {
-                for (o, a) in out.iter_mut().zip(row(j0)) {
-                    *o += c0 * a;
-                }
-            }
-            _ => unreachable!("chunks of one to four"),
+    for &(j, c) in terms {
+        for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
+            *o += c * kj;
         }
     }
 }
