@@ -56,15 +56,17 @@ impl LeewardFaces {
     }
 
     /// What the absolute reading adds to the gauge load:
-    /// (p_outer − p∞) U_outer + (p_base − p∞) U_base (model.md §6.4.4).
-    pub fn load(&self, flow: &FlowState, pitch: &Pitch) -> Result<Load, AeroError> {
+    /// (p_outer − p∞) U_outer + (p_base − p∞) U_base (model.md §6.4.4),
+    /// and the piece of the outer level's formula it used (model.md §3.9).
+    pub fn load(&self, flow: &FlowState, pitch: &Pitch) -> Result<(Load, LeewardPiece), AeroError> {
         let p_inf = flow.free.pressure;
         let levels = leeward_levels(flow, pitch)?;
         let (g_outer, g_base) = (levels.outer - p_inf, levels.base - p_inf);
-        Ok(Load {
+        let load = Load {
             force: g_outer * self.outer.force + g_base * self.base.force,
             moment: g_outer * self.outer.moment + g_base * self.base.moment,
-        })
+        };
+        Ok((load, levels.piece))
     }
 }
 
@@ -73,6 +75,17 @@ impl LeewardFaces {
 pub struct LeewardLevels {
     pub outer: f64,
     pub base: f64,
+    pub piece: LeewardPiece,
+}
+
+/// The outer level's three formulas: p∞ (α ≤ 0), the Prandtl–Meyer
+/// expansion, and the base level that floors it. The load has a kink where
+/// the piece changes (model.md §3.9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LeewardPiece {
+    Unpitched,
+    Expanding,
+    AtBase,
 }
 
 /// Base pressure p_b = p∞ + q∞ Cp_b with Cp_b = −1/M∞² (p∞ (1 − γ/2) for a
@@ -90,18 +103,23 @@ pub fn leeward_levels(flow: &FlowState, pitch: &Pitch) -> Result<LeewardLevels, 
     let p_inf = flow.free.pressure;
     let g = flow.free.gamma;
     let base = base_pressure(flow);
-    let outer = if pitch.sin > 0.0 {
+    let (outer, piece) = if pitch.sin > 0.0 {
         let nu = gas::prandtl_meyer(flow.mach, g)? + pitch.sin.atan2(pitch.cos);
         if nu >= gas::prandtl_meyer_max(g)? {
-            base
+            (base, LeewardPiece::AtBase)
         } else {
             let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
             let ratio = gas::stagnation_pressure_ratio(flow.mach, g)?
                 / gas::stagnation_pressure_ratio(m_l, g)?;
-            (p_inf * ratio).max(base)
+            let expanded = p_inf * ratio;
+            if expanded > base {
+                (expanded, LeewardPiece::Expanding)
+            } else {
+                (base, LeewardPiece::AtBase)
+            }
         }
     } else {
-        p_inf
+        (p_inf, LeewardPiece::Unpitched)
     };
-    Ok(LeewardLevels { outer, base })
+    Ok(LeewardLevels { outer, base, piece })
 }
