@@ -3,6 +3,7 @@
 
 pub mod attitude;
 pub mod contact;
+pub mod coupled;
 pub mod error;
 pub mod mass;
 pub mod pivot;

@@ -4,7 +4,7 @@
 //! bodies share one state vector; a terminal event of any petal changes that
 //! petal's mode and the integration restarts from the event state.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
@@ -13,9 +13,9 @@ use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, T
 use super::Outcome;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
+use crate::dynamics::coupled::{contact_terms, solve_rod, Part};
 use crate::dynamics::rigid_body::{derivative, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState};
-use crate::dynamics::MassProperties;
 use crate::integrate::{self, Direction, EventSpec, OdeSystem, RhsError, Status};
 
 /// An event function this close to zero at a phase's start is not a
@@ -76,8 +76,8 @@ fn rhs_err(e: impl std::fmt::Display) -> RhsError {
     RhsError::new(e.to_string())
 }
 
-fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    v.cross_matrix()
+fn singular() -> RhsError {
+    RhsError::new("the rod's coupled contact equations are singular")
 }
 
 // ---------------------------------------------------------------- geometry
@@ -371,7 +371,7 @@ impl<'a> AsymmetricSystem<'a> {
         // solve repeated (it releases at the located event).
         let mut active: Vec<bool> = self.modes.iter().map(|m| m.hold == Hold::OnRod).collect();
         let held: Vec<bool> = self.modes.iter().map(|m| m.hold == Hold::Held).collect();
-        let mut sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active)?;
+        let mut sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active).ok_or_else(singular)?;
         for k in 0..n {
             if active[k] {
                 petals[k].normal = sol.normal[k];
@@ -381,7 +381,7 @@ impl<'a> AsymmetricSystem<'a> {
             for (on, normal) in active.iter_mut().zip(&sol.normal) {
                 *on = *on && *normal > 0.0;
             }
-            sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active)?;
+            sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active).ok_or_else(singular)?;
         }
 
         // Derivatives.
@@ -442,147 +442,6 @@ impl<'a> AsymmetricSystem<'a> {
             dydt,
         })
     }
-}
-
-/// A petal as the coupled solve sees it, N frame.
-struct Part {
-    /// Body → N.
-    att: Matrix3<f64>,
-    /// cg position.
-    x: Vector3<f64>,
-    /// Aerodynamic force and moment about the cg.
-    force: Vector3<f64>,
-    moment: Vector3<f64>,
-    /// Angular velocity and angular momentum about the cg.
-    omega: Vector3<f64>,
-    h: Vector3<f64>,
-    /// The rod's share of the channel: force, and moment about the rod cg.
-    share: Option<(Vector3<f64>, Vector3<f64>)>,
-    contact: Option<ContactTerms>,
-}
-
-/// A resting petal's contact, N frame (model.md §4.4 with the rod moving).
-struct ContactTerms {
-    /// Outward rod normal at C.
-    normal: Vector3<f64>,
-    /// C − rod cg.
-    q: Vector3<f64>,
-    /// n̂ · (acceleration of C per unit normal force on the petal).
-    per_unit: f64,
-    /// n̂ · (acceleration of C without the contact force).
-    free_accel: f64,
-}
-
-fn contact_terms(
-    mp: &MassProperties,
-    s: &BodyState,
-    part: &Part,
-    c: &Vector3<f64>,
-    normal: Vector3<f64>,
-    q: Vector3<f64>,
-) -> ContactTerms {
-    let n_b = part.att.transpose() * normal;
-    let w = s.omega_body(mp);
-    let a_cg = part.att.transpose() * part.force * mp.inv_mass();
-    let m_b = part.att.transpose() * part.moment;
-    let w_dot = mp.omega_from_h(&(m_b - w.cross(&s.h_body)));
-    let a_c = a_cg + w_dot.cross(c) + w.cross(&w.cross(c));
-    let per = n_b * mp.inv_mass() + mp.omega_from_h(&c.cross(&n_b)).cross(c);
-    ContactTerms {
-        normal,
-        q,
-        per_unit: n_b.dot(&per),
-        free_accel: n_b.dot(&a_c),
-    }
-}
-
-struct RodSolution {
-    accel: Vector3<f64>,
-    alpha: Vector3<f64>,
-    /// Normal force per petal (0 where no contact is active).
-    normal: Vec<f64>,
-}
-
-/// The rod with its held petals as one rigid body (Newton–Euler about the
-/// rod cg), coupled to the active contacts' normal forces by the condition
-/// that each contact point's normal acceleration relative to the rod
-/// vanishes (model.md §7.6). Unknowns: a_R, α_R, N_k.
-fn solve_rod(
-    rod: &BodyState,
-    rod_mp: &MassProperties,
-    mp: &MassProperties,
-    parts: &[Part],
-    held: &[bool],
-    active: &[bool],
-) -> Result<RodSolution, RhsError> {
-    let contacts: Vec<usize> = (0..parts.len()).filter(|&k| active[k]).collect();
-    let dim = 6 + contacts.len();
-    let mut a = DMatrix::<f64>::zeros(dim, dim);
-    let mut b = DVector::<f64>::zeros(dim);
-    let w = rod.omega_inertial(rod_mp);
-    let r_rod = rod.attitude.to_rotation_matrix().into_inner();
-    let j_rod = r_rod * rod_mp.tensor() * r_rod.transpose();
-    let mut mass = rod_mp.mass;
-    let mut j_sum = j_rod;
-    let mut force = Vector3::zeros();
-    let mut moment = -w.cross(&(j_rod * w));
-    let mut coupling = Matrix3::zeros(); // Σ m_k [r_k]×
-    for (k, part) in parts.iter().enumerate() {
-        if let Some((f, m)) = part.share {
-            force += f;
-            moment += m;
-        }
-        if held[k] {
-            let r = part.x - rod.position;
-            let j = part.att * mp.tensor() * part.att.transpose();
-            let centripetal = w.cross(&w.cross(&r));
-            mass += mp.mass;
-            coupling += mp.mass * skew(&r);
-            j_sum += j - mp.mass * skew(&r) * skew(&r);
-            force += part.force - mp.mass * centripetal;
-            // The held petal's own ω × h: with ḣ_B = J Rᵀα this is its
-            // d/dt(R h) exactly, even where its ω has drifted from the rod's.
-            moment += part.moment + r.cross(&part.force)
-                - part.omega.cross(&part.h)
-                - mp.mass * r.cross(&centripetal);
-        }
-    }
-    a.view_mut((0, 0), (3, 3))
-        .copy_from(&(Matrix3::identity() * mass));
-    a.view_mut((0, 3), (3, 3)).copy_from(&(-coupling));
-    a.view_mut((3, 0), (3, 3)).copy_from(&coupling);
-    a.view_mut((3, 3), (3, 3)).copy_from(&j_sum);
-    b.rows_mut(0, 3).copy_from(&force);
-    b.rows_mut(3, 3).copy_from(&moment);
-    for (i, &k) in contacts.iter().enumerate() {
-        let c = parts[k]
-            .contact
-            .as_ref()
-            .expect("an active contact has terms");
-        let qn = c.q.cross(&c.normal);
-        let col = 6 + i;
-        for j in 0..3 {
-            // The contact pushes the rod with −N n̂ at C.
-            a[(j, col)] = c.normal[j];
-            a[(3 + j, col)] = qn[j];
-            a[(col, j)] = -c.normal[j];
-            a[(col, 3 + j)] = -qn[j];
-        }
-        a[(col, col)] = c.per_unit;
-        b[col] = c.normal.dot(&w.cross(&w.cross(&c.q))) - c.free_accel;
-    }
-    let z = a.lu().solve(&b).ok_or_else(|| {
-        RhsError::new("the rod's coupled contact equations are singular".to_string())
-    })?;
-    let mut normal = vec![0.0; parts.len()];
-    for (i, &k) in contacts.iter().enumerate() {
-        normal[k] = z[6 + i];
-    }
-    Ok(RodSolution {
-        accel: Vector3::new(z[0], z[1], z[2]),
-        alpha: Vector3::new(z[3], z[4], z[5]),
-        normal,
-    })
 }
 
 impl OdeSystem for AsymmetricSystem<'_> {
