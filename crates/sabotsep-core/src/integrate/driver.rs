@@ -172,8 +172,9 @@ pub fn solve<S: OdeSystem>(
         };
         let stop = events.scan(sys, &ws, step, &mut sol.events);
         out.within_step(&mut sol, &ws, step, stop.map_or(t_new, |(_, ts)| ts));
-        if let Some((i, _)) = stop {
-            let refined = refine_terminal(sys, tab, step, &w, &e, &mut ws, i, events.bracket(i));
+        if let Some((i, t_dense)) = stop {
+            let bracket = events.bracket(i);
+            let refined = refine_terminal(sys, tab, step, &w, &e, &mut ws, i, bracket, t_dense);
             return match refined {
                 Ok((t_ev, evals)) => {
                     sol.n_fevals += evals;

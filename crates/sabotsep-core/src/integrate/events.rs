@@ -120,9 +120,13 @@ impl EventTracker {
 }
 
 /// Root of event `i` on the step with g evaluated on real RK steps of size
-/// τ − t from (t, y) (Illinois on the same bracket as the cubic search).
-/// Leaves y(root) in `ws.y_new`; returns the root (None if a step was not
-/// finite, so the caller keeps the cubic's answer) and the evaluations used.
+/// τ − t from (t, y) (Illinois). The search starts from `t_dense`, the root
+/// the dense output gave: one real step there splits the step's bracket
+/// into the part that holds the root, already within the dense output's
+/// error of it, so a few steps finish the search instead of the dozen a
+/// search across the whole step takes (model.md §3.5). Leaves y(root) in
+/// `ws.y_new`; returns the root (None if a step was not finite, so the
+/// caller keeps the dense output's answer) and the evaluations used.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn refine_terminal<S: OdeSystem>(
     sys: &mut S,
@@ -133,45 +137,92 @@ pub(crate) fn refine_terminal<S: OdeSystem>(
     ws: &mut Workspace,
     i: usize,
     (g0, g1): (f64, f64),
+    t_dense: f64,
 ) -> Result<(Option<f64>, usize), (f64, RhsError)> {
     let Step { t, t_new, y, .. } = step;
-    let n_ev = sys.event_specs().len();
-    let mut g = vec![0.0; n_ev];
-    let mut evals = 0usize;
-    let mut failure: Option<(f64, RhsError)> = None;
-    let mut finite = true;
-    let mut step_to = |sys: &mut S, ws: &mut Workspace, tau: f64| -> bool {
-        evals += tab.stages() - 1;
-        match rk_step(sys, tab, t, tau - t, y, w, e, ws) {
-            Ok(None) => true,
-            Ok(Some(_)) => false,
-            Err(err) => {
-                failure.get_or_insert((tau, err));
-                false
-            }
-        }
+    let mut search = RealSteps {
+        g: vec![0.0; sys.event_specs().len()],
+        evals: 0,
+        failure: None,
+        finite: true,
+        far: None,
+    };
+    let mut g_at = |sys: &mut S, ws: &mut Workspace, tau: f64| -> f64 {
+        search.g_at(sys, ws, tau, (tab, t, y, w, e), i, g1)
     };
     let tol = 4.0 * f64::EPSILON * (t.abs() + (t_new - t).abs());
-    let root = locate(
-        |tau| {
-            if !finite || !step_to(sys, ws, tau) {
-                finite = false;
-                return g1; // stop moving the bracket; the result is discarded
-            }
-            sys.events(tau, &ws.y_new, &mut g);
-            g[i]
-        },
-        t,
-        t_new,
-        g0,
-        g1,
-        tol,
-    );
-    let ok = finite && step_to(sys, ws, root);
-    if let Some(f) = failure {
+    let inside = t_dense != t_new && (t_dense - t) * (t_new - t_dense) > 0.0;
+    let (mut ta, mut tb, mut ga, mut gb) = (t, t_new, g0, g1);
+    if inside {
+        let gd = g_at(sys, ws, t_dense);
+        if gd == 0.0 || (gd > 0.0) != (g0 > 0.0) {
+            (tb, gb) = (t_dense, gd);
+        } else {
+            (ta, ga) = (t_dense, gd);
+        }
+    }
+    let root = locate(|tau| g_at(sys, ws, tau), ta, tb, ga, gb, tol);
+    match &search.far {
+        Some((t_far, y_far)) if *t_far == root && search.finite => ws.y_new.copy_from_slice(y_far),
+        _ => {
+            search.g_at(sys, ws, root, (tab, t, y, w, e), i, g1);
+        }
+    }
+    if let Some(f) = search.failure {
         return Err(f);
     }
-    Ok((ok.then_some(root), evals))
+    Ok((search.finite.then_some(root), search.evals))
+}
+
+/// The terminal event's search on real steps: g after a step to τ, the
+/// evaluations spent, the first failure, and the latest point on the
+/// root's far side (where `locate`'s answer lies) with y there, so that
+/// answer needs no step of its own.
+struct RealSteps {
+    g: Vec<f64>,
+    evals: usize,
+    failure: Option<(f64, RhsError)>,
+    finite: bool,
+    far: Option<(f64, Vec<f64>)>,
+}
+
+impl RealSteps {
+    /// g_i after a real step from (t, y) to τ; once a step has failed, g1
+    /// (the bracket stops moving; the result is discarded).
+    #[allow(clippy::type_complexity)]
+    fn g_at<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        ws: &mut Workspace,
+        tau: f64,
+        (tab, t, y, w, e): (&Tableau, f64, &[f64], &[f64], &ErrorRows),
+        i: usize,
+        g1: f64,
+    ) -> f64 {
+        if !self.finite {
+            return g1;
+        }
+        self.evals += tab.stages() - 1;
+        match rk_step(sys, tab, t, tau - t, y, w, e, ws) {
+            Ok(None) => {}
+            Ok(Some(_)) => self.finite = false,
+            Err(err) => {
+                self.failure.get_or_insert((tau, err));
+                self.finite = false;
+            }
+        }
+        if !self.finite {
+            return g1;
+        }
+        sys.events(tau, &ws.y_new, &mut self.g);
+        let gi = self.g[i];
+        if gi == 0.0 || (gi > 0.0) == (g1 > 0.0) {
+            let far = self.far.get_or_insert_with(|| (tau, ws.y_new.clone()));
+            far.0 = tau;
+            far.1.copy_from_slice(&ws.y_new);
+        }
+        gi
+    }
 }
 
 /// Did g change sign from g0 to g1 in the requested direction? A start
