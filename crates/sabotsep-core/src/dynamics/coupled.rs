@@ -4,7 +4,7 @@
 //! condition that each contact point's normal acceleration relative to the
 //! rod vanishes. Everything here is in the inertial frame N.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::mass::MassProperties;
 use super::state::BodyState;
@@ -63,19 +63,21 @@ pub fn contact_terms(
     }
 }
 
-#[derive(Debug, Clone)]
+/// The rod's acceleration and angular acceleration, N frame.
+#[derive(Debug, Clone, Copy)]
 pub struct RodSolution {
     pub accel: Vector3<f64>,
     pub alpha: Vector3<f64>,
-    /// Normal force per petal (0 where no contact is active).
-    pub normal: Vec<f64>,
 }
 
 /// The rod with its held petals as one rigid body (Newton–Euler about the
 /// rod cg), coupled to the active contacts' normal forces by the condition
 /// that each contact point's normal acceleration relative to the rod
-/// vanishes (model.md §7.6.4). Unknowns: a_R, α_R, N_k; `None` if the
-/// equations are singular.
+/// vanishes (model.md §7.6.4). Unknowns: z = (a_R, α_R) and N_k. Each
+/// contact's row gives N_k in terms of z, so substituting them leaves a
+/// 6×6 system for z alone (its Schur complement), solved on the stack
+/// whatever the number of petals. Writes N_k into `normal` (0 where no
+/// contact is active); `None` if the equations are singular.
 pub fn solve_rod(
     rod: &BodyState,
     rod_mp: &MassProperties,
@@ -83,11 +85,8 @@ pub fn solve_rod(
     parts: &[Part],
     held: &[bool],
     active: &[bool],
+    normal: &mut [f64],
 ) -> Option<RodSolution> {
-    let contacts: Vec<usize> = (0..parts.len()).filter(|&k| active[k]).collect();
-    let dim = 6 + contacts.len();
-    let mut a = DMatrix::<f64>::zeros(dim, dim);
-    let mut b = DVector::<f64>::zeros(dim);
     let w = rod.omega_inertial(rod_mp);
     let r_rod = rod.attitude.to_rotation_matrix().into_inner();
     let j_rod = r_rod * rod_mp.tensor() * r_rod.transpose();
@@ -116,38 +115,49 @@ pub fn solve_rod(
                 - mp.mass * r.cross(&centripetal);
         }
     }
-    a.view_mut((0, 0), (3, 3))
+    // The rod's rows A z + Σ B_k N_k = b, B_k = (n̂_k, q_k × n̂_k): the
+    // contact pushes the rod with −N n̂ at C.
+    let mut a = Matrix6::zeros();
+    a.fixed_view_mut::<3, 3>(0, 0)
         .copy_from(&(Matrix3::identity() * mass));
-    a.view_mut((0, 3), (3, 3)).copy_from(&(-coupling));
-    a.view_mut((3, 0), (3, 3)).copy_from(&coupling);
-    a.view_mut((3, 3), (3, 3)).copy_from(&j_sum);
-    b.rows_mut(0, 3).copy_from(&force);
-    b.rows_mut(3, 3).copy_from(&moment);
-    for (i, &k) in contacts.iter().enumerate() {
+    a.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-coupling));
+    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&coupling);
+    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&j_sum);
+    let mut b = Vector6::zeros();
+    b.fixed_rows_mut::<3>(0).copy_from(&force);
+    b.fixed_rows_mut::<3>(3).copy_from(&moment);
+    // Contact k's row −B_kᵀ z + d_k N_k = c_k (d_k its per-unit normal
+    // acceleration, > 0): N_k = (c_k + B_kᵀ z)/d_k.
+    let rows = |k: usize| {
         let c = parts[k]
             .contact
             .as_ref()
             .expect("an active contact has terms");
-        let qn = c.q.cross(&c.normal);
-        let col = 6 + i;
-        for j in 0..3 {
-            // The contact pushes the rod with −N n̂ at C.
-            a[(j, col)] = c.normal[j];
-            a[(3 + j, col)] = qn[j];
-            a[(col, j)] = -c.normal[j];
-            a[(col, 3 + j)] = -qn[j];
+        let mut bk = Vector6::zeros();
+        bk.fixed_rows_mut::<3>(0).copy_from(&c.normal);
+        bk.fixed_rows_mut::<3>(3).copy_from(&c.q.cross(&c.normal));
+        let ck = c.normal.dot(&w.cross(&w.cross(&c.q))) - c.free_accel;
+        (bk, c.per_unit, ck)
+    };
+    for k in (0..parts.len()).filter(|&k| active[k]) {
+        let (bk, dk, ck) = rows(k);
+        if dk <= 0.0 || !dk.is_finite() {
+            return None;
         }
-        a[(col, col)] = c.per_unit;
-        b[col] = c.normal.dot(&w.cross(&w.cross(&c.q))) - c.free_accel;
+        a += bk * bk.transpose() / dk;
+        b -= bk * (ck / dk);
     }
     let z = a.lu().solve(&b)?;
-    let mut normal = vec![0.0; parts.len()];
-    for (i, &k) in contacts.iter().enumerate() {
-        normal[k] = z[6 + i];
+    for (k, nk) in normal.iter_mut().enumerate() {
+        *nk = if active[k] {
+            let (bk, dk, ck) = rows(k);
+            (ck + bk.dot(&z)) / dk
+        } else {
+            0.0
+        };
     }
     Some(RodSolution {
-        accel: Vector3::new(z[0], z[1], z[2]),
-        alpha: Vector3::new(z[3], z[4], z[5]),
-        normal,
+        accel: z.fixed_rows::<3>(0).into_owned(),
+        alpha: z.fixed_rows::<3>(3).into_owned(),
     })
 }

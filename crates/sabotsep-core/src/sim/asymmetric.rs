@@ -117,7 +117,9 @@ struct RegimeLoads {
     /// The underside band's load about O (interaction regime only).
     underside: Option<Load>,
     /// Interaction minus Newtonian radial force (NaN in free flight), and
-    /// the interaction radial force, N (model.md §7.4).
+    /// the interaction radial force, N (model.md §7.4). The margin is only
+    /// the event function's and the output's: it is filled in by
+    /// `with_margins`, not at every stage (NaN until then).
     switch_margin: f64,
     interaction_fy: f64,
 }
@@ -128,10 +130,9 @@ fn petal_loads(
     rod: &RodAxis,
     regime: Regime,
 ) -> Result<RegimeLoads, AeroError> {
-    let newtonian = petal::newtonian_cg(p, s)?;
     if regime == Regime::FreeFlight {
         return Ok(RegimeLoads {
-            acting: newtonian,
+            acting: petal::newtonian_cg(p, s)?,
             underside: None,
             switch_margin: f64::NAN,
             interaction_fy: f64::NAN,
@@ -153,7 +154,7 @@ fn petal_loads(
     Ok(RegimeLoads {
         acting,
         underside: Some(interaction.underside),
-        switch_margin: acting.force.y - newtonian.force.y,
+        switch_margin: f64::NAN,
         interaction_fy: acting.force.y,
     })
 }
@@ -182,6 +183,8 @@ struct Eval {
     /// The rod's acceleration and angular acceleration, N frame.
     rod_accel: (Vector3<f64>, Vector3<f64>),
     dydt: Vec<f64>,
+    /// Whether the petals' switch margins have been filled in.
+    margins: bool,
 }
 
 /// The coupled rod-and-petals system in one mode assignment
@@ -194,7 +197,19 @@ pub struct AsymmetricSystem<'a> {
     rest: Vec<Matrix3<f64>>,
     specs: Vec<EventSpec>,
     owners: Vec<(usize, Kind)>,
+    /// The latest evaluation and the (t, y) it is of.
     cache: Option<(f64, Vec<f64>, Eval)>,
+    scratch: Scratch,
+}
+
+/// The coupled solve's inputs and outputs per petal, kept between
+/// evaluations so that an evaluation allocates nothing.
+#[derive(Default)]
+struct Scratch {
+    parts: Vec<Part>,
+    held: Vec<bool>,
+    active: Vec<bool>,
+    normal: Vec<f64>,
 }
 
 impl<'a> AsymmetricSystem<'a> {
@@ -230,6 +245,7 @@ impl<'a> AsymmetricSystem<'a> {
             specs: owners.iter().map(|(_, kind)| kind.spec()).collect(),
             owners,
             cache: None,
+            scratch: Scratch::default(),
         })
     }
 
@@ -263,9 +279,9 @@ impl<'a> AsymmetricSystem<'a> {
     /// the underside channel's (which the rod shares, an internal pair),
     /// force and moment about the petal's cg, both in N (model.md §7.6).
     pub fn external_loads(&mut self, t: f64, y: &[f64]) -> Result<Vec<ForceMoment>, String> {
-        let rest = self.rest.clone();
         let cg = self.p.geometry.cg;
-        let e = self.evaluate(t, y).map_err(|e| e.message)?;
+        self.evaluate(t, y).map_err(|e| e.message)?;
+        let (rest, e) = (&self.rest, self.last());
         Ok(e.petals
             .iter()
             .enumerate()
@@ -291,13 +307,43 @@ impl<'a> AsymmetricSystem<'a> {
     fn evaluate(&mut self, t: f64, y: &[f64]) -> Result<&Eval, RhsError> {
         let hit = matches!(&self.cache, Some((tc, yc, _)) if *tc == t && yc.as_slice() == y);
         if !hit {
-            let e = self.compute(y)?;
-            self.cache = Some((t, y.to_vec(), e));
+            // The previous evaluation's vectors are reused.
+            let (mut key, reuse) = match self.cache.take() {
+                Some((_, key, e)) => (key, Some(e)),
+                None => (Vec::with_capacity(y.len()), None),
+            };
+            let e = self.compute(y, reuse)?;
+            key.clear();
+            key.extend_from_slice(y);
+            self.cache = Some((t, key, e));
         }
         Ok(&self.cache.as_ref().expect("just filled").2)
     }
 
-    fn compute(&self, y: &[f64]) -> Result<Eval, RhsError> {
+    /// `evaluate` with the switch margins of the petals in the interaction
+    /// region filled in (model.md §7.4): what events and outputs read.
+    fn with_margins(&mut self, t: f64, y: &[f64]) -> Result<&Eval, RhsError> {
+        self.evaluate(t, y)?;
+        let (p, modes) = (self.p, &self.modes);
+        let e = &mut self.cache.as_mut().expect("just evaluated").2;
+        if !e.margins {
+            for (pe, mode) in e.petals.iter_mut().zip(modes) {
+                if mode.regime == Regime::Interaction {
+                    let newtonian = petal::newtonian_cg(p, &pe.state).map_err(rhs_err)?;
+                    pe.loads.switch_margin = pe.acting.force.y - newtonian.force.y;
+                }
+            }
+            e.margins = true;
+        }
+        Ok(e)
+    }
+
+    /// The latest evaluation (after a successful `evaluate`).
+    fn last(&self) -> &Eval {
+        &self.cache.as_ref().expect("evaluated").2
+    }
+
+    fn compute(&mut self, y: &[f64], reuse: Option<Eval>) -> Result<Eval, RhsError> {
         let p = self.p;
         let n = p.geometry.count;
         let mp = p.geometry.mass_properties;
@@ -309,8 +355,14 @@ impl<'a> AsymmetricSystem<'a> {
         let u = &p.geometry.underside;
 
         // Per petal: loads, and everything the coupled solve needs, in N.
-        let mut petals = Vec::with_capacity(n);
-        let mut parts = Vec::with_capacity(n);
+        let (mut petals, mut dydt) = match reuse {
+            Some(e) => (e.petals, e.dydt),
+            None => (Vec::with_capacity(n), vec![0.0; y.len()]),
+        };
+        petals.clear();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let parts = &mut scratch.parts;
+        parts.clear();
         for k in 0..n {
             let s = self.petal_state(y, k).map_err(rhs_err)?;
             let rk = self.rest[k];
@@ -369,23 +421,33 @@ impl<'a> AsymmetricSystem<'a> {
         // The coupled solve with every resting petal in contact gives the
         // lift-off functions; a contact that would pull is dropped and the
         // solve repeated (it releases at the located event).
-        let mut active: Vec<bool> = self.modes.iter().map(|m| m.hold == Hold::OnRod).collect();
-        let held: Vec<bool> = self.modes.iter().map(|m| m.hold == Hold::Held).collect();
-        let mut sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active).ok_or_else(singular)?;
+        let Scratch {
+            parts,
+            held,
+            active,
+            normal,
+        } = &mut scratch;
+        active.clear();
+        active.extend(self.modes.iter().map(|m| m.hold == Hold::OnRod));
+        held.clear();
+        held.extend(self.modes.iter().map(|m| m.hold == Hold::Held));
+        normal.resize(n, 0.0);
+        let mut sol =
+            solve_rod(&rod, &rod_mp, &mp, parts, held, active, normal).ok_or_else(singular)?;
         for k in 0..n {
             if active[k] {
-                petals[k].normal = sol.normal[k];
+                petals[k].normal = normal[k];
             }
         }
-        if (0..n).any(|k| active[k] && sol.normal[k] <= 0.0) {
-            for (on, normal) in active.iter_mut().zip(&sol.normal) {
-                *on = *on && *normal > 0.0;
+        if (0..n).any(|k| active[k] && normal[k] <= 0.0) {
+            for (on, nk) in active.iter_mut().zip(normal.iter()) {
+                *on = *on && *nk > 0.0;
             }
-            sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active).ok_or_else(singular)?;
+            sol =
+                solve_rod(&rod, &rod_mp, &mp, parts, held, active, normal).ok_or_else(singular)?;
         }
 
         // Derivatives.
-        let mut dydt = vec![0.0; y.len()];
         let m = self.petal_len();
         let omega_rod = rod.omega_inertial(&rod_mp);
         for k in 0..n {
@@ -402,7 +464,7 @@ impl<'a> AsymmetricSystem<'a> {
                     (mp.mass * a, h_dot + w.cross(&pe.state.h_body))
                 }
                 _ => {
-                    let push = if active[k] { sol.normal[k] } else { 0.0 };
+                    let push = if active[k] { normal[k] } else { 0.0 };
                     let mut f = part.force;
                     let mut mo = pe.acting.moment;
                     if let Some(c) = &part.contact {
@@ -435,11 +497,13 @@ impl<'a> AsymmetricSystem<'a> {
             &mut dydt[o..o + 13],
         )
         .map_err(rhs_err)?;
+        self.scratch = scratch;
         Ok(Eval {
             petals,
             rod,
             rod_accel: (sol.accel, sol.alpha),
             dydt,
+            margins: false,
         })
     }
 }
@@ -460,11 +524,11 @@ impl OdeSystem for AsymmetricSystem<'_> {
     }
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
-        let owners = self.owners.clone();
-        let delays = self.rod.release_delays.clone();
-        let e = self.evaluate(t, y).ok();
-        for (gi, (k, kind)) in g.iter_mut().zip(owners) {
-            *gi = match (&e, kind) {
+        let ok = self.with_margins(t, y).is_ok();
+        let e = ok.then(|| self.last());
+        let delays = &self.rod.release_delays;
+        for (gi, &(k, kind)) in g.iter_mut().zip(&self.owners) {
+            *gi = match (e, kind) {
                 (None, _) => f64::NAN,
                 (_, Kind::Release) => t - delays[k],
                 (Some(e), Kind::FreeFlight) => e.petals[k].loads.switch_margin,
@@ -488,10 +552,9 @@ impl Recorder {
     fn sample(&mut self, sys: &mut AsymmetricSystem, t: f64, y: &[f64]) -> Result<(), String> {
         let mp = sys.p.geometry.mass_properties;
         let rod_mp = sys.rod.rod.mass_properties;
-        let modes = sys.modes.clone();
-        let e = sys
-            .evaluate(t, y)
+        sys.with_margins(t, y)
             .map_err(|e| format!("at t = {t:.6e} s: {}", e.message))?;
+        let (e, modes) = (sys.last(), &sys.modes);
         for (k, pe) in e.petals.iter().enumerate() {
             self.petals[k].push(Sample {
                 t,
@@ -573,7 +636,7 @@ fn settle(
     for _ in 0..=3 * modes.len() {
         let mut sys = AsymmetricSystem::new(p, modes.to_vec())?;
         let e = sys
-            .evaluate(t, y)
+            .with_margins(t, y)
             .map_err(|e| format!("at t = {t:.6e} s: {}", e.message))?
             .clone();
         let mut changed = false;
