@@ -213,3 +213,45 @@ def test_a_negative_plate_distance_is_refused(tmp_path, capsys):
     argv = ["montecarlo", "hvp_009", "--samples", "3", "--seed", "1", "--out", str(tmp_path)]
     assert main(argv + ["--plate=-1 m"]) != 0
     assert "--plate: '-1 m': expected a distance ≥ 0" in capsys.readouterr().err
+
+
+def test_statistics_quantiles_agree_with_scipy_stats():
+    # The study's statistics use scipy.special (cheaper to import); these
+    # are the scipy.stats distributions they stand for.
+    from scipy import stats
+
+    from sabotsep.study.stats import binomial_quantile, spearman
+
+    for n in (3, 30, 1000, 10_000):
+        for q in (0.025, 0.5, 0.975):
+            for p in (0.05, 0.5, 0.95):
+                assert binomial_quantile(q, n, p) == int(stats.binom.ppf(q, n, p)), (q, n, p)
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=50)
+    y = np.round(x + rng.normal(size=50), 1)  # with ties
+    rho, p = spearman(x, y)
+    ref = stats.spearmanr(x, y)
+    assert abs(rho - ref.statistic) < 1e-12 and abs(p - ref.pvalue) < 1e-12 * max(ref.pvalue, 1)
+    d = describe(x)
+    t = stats.t.ppf(0.975, 49)
+    assert abs(d["mean_ci"][1] - (x.mean() + t * x.std(ddof=1) / np.sqrt(50))) < 1e-12
+    chi_hi = stats.chi2.ppf(0.975, 49)
+    assert abs(d["std_ci"][0] - x.std(ddof=1) * np.sqrt(49 / chi_hi)) < 1e-12
+
+
+def test_the_failure_table_names_each_failures_kind(tmp_path):
+    # One run finishes; one the core refuses (a spinning petal in the planar
+    # form: a cross-field rule only the core checks); one stops early (its
+    # step budget spent before the end).
+    patcher = CasePatcher(load_case("hvp_009").with_overrides({"models.attitude": "planar"}))
+    steps = patcher.nominal("solver.max_steps")
+    rows = [
+        {"petal.spin": 0.0, "solver.max_steps": steps},
+        {"petal.spin": 50.0, "solver.max_steps": steps},
+        {"petal.spin": 0.0, "solver.max_steps": 1.0},
+    ]
+    frame = run_study(Study("montecarlo", patcher, rows, chunk_size=3), tmp_path / "s")
+    kinds = frame["error_kind"]
+    assert kinds.isna()[0] and frame["error"].isna()[0]
+    assert kinds[1] == "invalid_field" and "models.attitude" in frame["error"][1]
+    assert kinds[2] == "run" and "step" in frame["error"][2], frame["error"][2]

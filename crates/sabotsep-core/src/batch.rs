@@ -7,6 +7,7 @@ use std::panic::{self, AssertUnwindSafe};
 use rayon::prelude::*;
 use thiserror::Error;
 
+use crate::sim::error::ErrorKind;
 pub use crate::sim::summary::{RunSummary, StationSummary};
 use crate::sim::{self, summary, Problem, ProblemSpec};
 
@@ -73,7 +74,7 @@ pub fn run_specs(
     run_pool(specs, options, |s| {
         guarded(&options.stations_m, || match Problem::from_spec(s) {
             Ok(p) => run_problem(&p, &options.stations_m),
-            Err(e) => RunSummary::failed(e.to_string(), &options.stations_m),
+            Err(e) => RunSummary::failed(e.kind(), e.to_string(), &options.stations_m),
         })
     })
 }
@@ -86,7 +87,7 @@ pub fn run_json(
     run_pool(problems, options, |text| {
         guarded(&options.stations_m, || match Problem::from_json(text) {
             Ok(p) => run_problem(&p, &options.stations_m),
-            Err(e) => RunSummary::failed(e.to_string(), &options.stations_m),
+            Err(e) => RunSummary::failed(e.kind(), e.to_string(), &options.stations_m),
         })
     })
 }
@@ -99,7 +100,8 @@ fn guarded(stations: &[f64], f: impl FnOnce() -> RunSummary) -> RunSummary {
             .cloned()
             .or_else(|| cause.downcast_ref::<&str>().map(|s| s.to_string()))
             .unwrap_or_else(|| "unknown".into());
-        RunSummary::failed(format!("internal error (panic): {why}"), stations)
+        let message = format!("internal error (panic): {why}");
+        RunSummary::failed(ErrorKind::Internal, message, stations)
     })
 }
 

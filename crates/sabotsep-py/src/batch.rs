@@ -41,6 +41,10 @@ fn to_columns<'py>(
         "error",
         PyList::new(py, runs.iter().map(|r| r.error.clone()))?,
     )?;
+    d.set_item(
+        "error_kind",
+        PyList::new(py, runs.iter().map(|r| r.error_kind.map(|k| k.name())))?,
+    )?;
     type RunValue = fn(&RunSummary) -> f64;
     const RUN_COLUMNS: [(&str, RunValue); 7] = [
         ("lift_off_first_t_s", |r| r.lift_off_first_t_s),

@@ -21,6 +21,9 @@ from sabotsep.study.store import ChunkStore
 
 DEFAULT_STATIONS_M = (1.0, 2.0, 4.0)
 DEFAULT_CHUNK = 64
+# The error kind of a row the case layer refused (the core's kinds are the
+# others: invalid_field, flow_model, run, ...).
+ROW_REFUSED = "case_refused"
 
 
 class StudyInterrupted(RuntimeError):
@@ -88,7 +91,11 @@ class Study:
         for j, i in enumerate(runs):
             if i in self.row_errors:
                 frame.loc[j, "error"] = self.row_errors[i]
-        frame["error"] = frame["error"].astype(object).where(frame["error"].notna(), None)
+                frame.loc[j, "error_kind"] = ROW_REFUSED
+        # Each failure's kind (docs/study.md): the core's error kind, or
+        # ROW_REFUSED for a row the case layer refused before the core.
+        for name in ("error", "error_kind"):
+            frame[name] = frame[name].astype(object).where(frame[name].notna(), None)
         return frame
 
 

@@ -5,7 +5,12 @@ Confidence intervals (95 %): the mean's from Student's t, the standard
 deviation's from the χ² distribution of (n−1)s²/σ² (both assume near-normal
 outputs); a percentile's distribution-free from order statistics (the
 binomial count of samples below it). Sensitivity: Spearman rank correlation
-of each input with each output (monotone, not only linear, dependence).
+of each input with each output (monotone, not only linear, dependence), its
+p-value from Student's t with n − 2 degrees of freedom.
+
+The quantiles come from `scipy.special` (the functions `scipy.stats` itself
+calls), whose import costs a third of `scipy.stats`'s; a test checks them
+against `scipy.stats`.
 """
 
 from __future__ import annotations
@@ -26,8 +31,42 @@ PERCENTILES = (5.0, 50.0, 95.0)
 LEVEL = 0.95
 
 
+def binomial_quantile(q: float, n: int, p: float) -> int:
+    """The smallest k with P(K ≤ k) ≥ q, K ~ Binomial(n, p)."""
+    from scipy import special
+
+    k = max(math.ceil(float(special.bdtrik(q, n, p))), 0)
+    while k > 0 and special.bdtr(k - 1, n, p) >= q:
+        k -= 1
+    while k < n and special.bdtr(k, n, p) < q:
+        k += 1
+    return k
+
+
+def ranks(x: np.ndarray) -> np.ndarray:
+    """Ranks 1..n, ties given their mean rank."""
+    order = np.argsort(x, kind="stable")
+    r = np.empty(len(x))
+    r[order] = np.arange(1, len(x) + 1)
+    _, tie, count = np.unique(x, return_inverse=True, return_counts=True)
+    return (np.bincount(tie, weights=r) / count)[tie]
+
+
+def spearman(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """Spearman's ρ (Pearson's correlation of the ranks) and its two-sided
+    p-value from t = ρ √((n − 2)/(1 − ρ²)) on n − 2 degrees of freedom."""
+    from scipy import special
+
+    n = len(x)
+    rho = float(np.corrcoef(ranks(x), ranks(y))[0, 1])
+    if abs(rho) >= 1.0:
+        return rho, 0.0
+    t = rho * math.sqrt((n - 2) / (1.0 - rho * rho))
+    return rho, float(2.0 * special.stdtr(n - 2, -abs(t)))
+
+
 def describe(x: np.ndarray, level: float = LEVEL) -> dict[str, Any]:
-    from scipy import stats
+    from scipy import special
 
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
@@ -37,8 +76,9 @@ def describe(x: np.ndarray, level: float = LEVEL) -> dict[str, Any]:
         return out | {"mean": float(x.mean()) if n else None}
     mean, std = float(x.mean()), float(x.std(ddof=1))
     alpha = 1.0 - level
-    t = stats.t.ppf(1 - alpha / 2, n - 1)
-    chi_hi, chi_lo = stats.chi2.ppf(1 - alpha / 2, n - 1), stats.chi2.ppf(alpha / 2, n - 1)
+    t = special.stdtrit(n - 1, 1 - alpha / 2)
+    # χ² quantiles: chdtri inverts the upper tail.
+    chi_hi, chi_lo = special.chdtri(n - 1, alpha / 2), special.chdtri(n - 1, 1 - alpha / 2)
     out |= {
         "mean": mean,
         "std": std,
@@ -48,8 +88,8 @@ def describe(x: np.ndarray, level: float = LEVEL) -> dict[str, Any]:
     }
     xs = np.sort(x)
     for q in PERCENTILES:
-        lo = int(stats.binom.ppf(alpha / 2, n, q / 100))
-        hi = int(stats.binom.ppf(1 - alpha / 2, n, q / 100))
+        lo = binomial_quantile(alpha / 2, n, q / 100)
+        hi = binomial_quantile(1 - alpha / 2, n, q / 100)
         out["percentiles"][f"p{q:g}"] = {
             "value": float(np.percentile(x, q)),
             "ci": [float(xs[max(lo - 1, 0)]), float(xs[min(hi, n - 1)])],
@@ -79,8 +119,6 @@ def convergence(x: np.ndarray, points: int = 20) -> pd.DataFrame:
 
 def sensitivity(frame: pd.DataFrame, inputs: list[str], output: str) -> list[dict[str, Any]]:
     """Inputs ranked by |Spearman ρ| with the output (constant inputs left out)."""
-    from scipy import stats
-
     ok = frame[np.isfinite(frame[output])]
     ranking = []
     for name in inputs:
@@ -88,7 +126,7 @@ def sensitivity(frame: pd.DataFrame, inputs: list[str], output: str) -> list[dic
         y = ok[output].to_numpy(dtype=float)
         if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
             continue
-        rho, p = stats.spearmanr(x, y)
+        rho, p = spearman(x, y)
         ranking.append({"input": name, "spearman_rho": float(rho), "p_value": float(p)})
     return sorted(ranking, key=lambda r: -abs(r["spearman_rho"]))
 

@@ -32,7 +32,52 @@ pub enum SimError {
     Tableau(#[from] TableauError),
 }
 
+/// The kind of a run's failure, so that a table of many runs can be
+/// classified without reading the messages: the `SimError` variant of a
+/// problem the core refused, a run that stopped early, or an internal error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    InvalidField,
+    MissingField,
+    ProblemJson,
+    PetalGeometry,
+    FlowModel,
+    Tableau,
+    /// The problem was valid; the run stopped before its end (a petal
+    /// struck the rod, a model failed at some t, the integration failed).
+    Run,
+    /// A panic caught at the batch boundary.
+    Internal,
+}
+
+impl ErrorKind {
+    /// The kind's name in tables (`error_kind`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorKind::InvalidField => "invalid_field",
+            ErrorKind::MissingField => "missing_field",
+            ErrorKind::ProblemJson => "problem_json",
+            ErrorKind::PetalGeometry => "petal_geometry",
+            ErrorKind::FlowModel => "flow_model",
+            ErrorKind::Tableau => "tableau",
+            ErrorKind::Run => "run",
+            ErrorKind::Internal => "internal",
+        }
+    }
+}
+
 impl SimError {
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            SimError::InvalidField { .. } => ErrorKind::InvalidField,
+            SimError::MissingField { .. } => ErrorKind::MissingField,
+            SimError::Json(_) => ErrorKind::ProblemJson,
+            SimError::Geometry(_) => ErrorKind::PetalGeometry,
+            SimError::Model(_) => ErrorKind::FlowModel,
+            SimError::Tableau(_) => ErrorKind::Tableau,
+        }
+    }
+
     pub fn invalid(
         field: impl Into<String>,
         value: impl std::fmt::Display,

@@ -6,6 +6,7 @@
 
 use nalgebra::Vector3;
 
+use super::error::ErrorKind;
 use super::petal;
 use super::trajectory::{rest_to_inertial, Trajectory};
 use super::{Outcome, Problem};
@@ -110,8 +111,10 @@ impl StationSummary {
 /// The summary of one run (NaN where not reached or not defined).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
-    /// Why the run stopped early or could not start, if it did.
+    /// Why the run stopped early or could not start, if it did, and the
+    /// kind of that failure.
     pub error: Option<String>,
+    pub error_kind: Option<ErrorKind>,
     pub events: Vec<EventSummary>,
     /// In petal order.
     pub petals: Vec<PetalSummary>,
@@ -140,9 +143,10 @@ pub struct RunSummary {
 
 impl RunSummary {
     /// A run that never started.
-    pub fn failed(error: String, stations: &[f64]) -> Self {
+    pub fn failed(kind: ErrorKind, error: String, stations: &[f64]) -> Self {
         Self {
             error: Some(error),
+            error_kind: Some(kind),
             events: Vec::new(),
             petals: Vec::new(),
             lift_off_first_t_s: f64::NAN,
@@ -167,6 +171,7 @@ impl RunSummary {
 pub fn of_outcome(problem: &Problem, out: &Outcome, stations: &[f64]) -> RunSummary {
     RunSummary {
         error: out.error.clone(),
+        error_kind: out.error.as_ref().map(|_| ErrorKind::Run),
         ..summarise(problem, &out.trajectory, stations)
     }
 }
@@ -207,6 +212,7 @@ pub fn summarise(problem: &Problem, tr: &Trajectory, stations: &[f64]) -> RunSum
         .collect();
     RunSummary {
         error: None,
+        error_kind: None,
         events: tr
             .events
             .iter()
