@@ -38,6 +38,8 @@ def phases(samples: int) -> dict[str, float]:
     out = {"imports (case, study)": time.perf_counter() - start}
     start = time.perf_counter()
     patcher = CasePatcher(monte_carlo_case(load_case("hvp_009"), "asymmetric"))
+    out["case"] = time.perf_counter() - start
+    start = time.perf_counter()
     rows = sample_rows(default_perturbations(4), patcher, 1, samples)
     study = Study("montecarlo", patcher, rows)
     out["draws"] = time.perf_counter() - start
