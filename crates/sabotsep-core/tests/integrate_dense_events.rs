@@ -291,7 +291,7 @@ impl sabotsep_core::integrate::OdeSystem for FailsOnCall {
 #[test]
 fn failed_refinement_keeps_the_steps_own_cubic() {
     // One step of h = 1 over [0, 1]: calls 1 (f(0)) + 6 stages + f(1) = 8;
-    // the refinement's first step is calls 9..14, its second starts at 15.
+    // the refinement's first step (to the cubic's root) is calls 9..14.
     let tab = builtin("rkf45").unwrap();
     let opts = Options {
         h0: Some(1.0),
@@ -299,12 +299,12 @@ fn failed_refinement_keeps_the_steps_own_cubic() {
     };
     let mut sys = FailsOnCall {
         calls: 0,
-        bad_call: 15,
+        bad_call: 11,
     };
     let sol = solve(&mut sys, &tab, (0.0, 1.0), &[0.0, 0.0], &opts).unwrap();
     assert_eq!(sol.status, Status::Terminated { event: 0 });
     let hit = &sol.events[0];
-    assert!(sys.calls >= 15, "the refinement reached the failing call");
+    assert!(sys.calls >= 11, "the refinement reached the failing call");
     // The cubic through y(0) = (0, 0), y(1) = (1, 1) with the exact slopes is
     // exact here (y1 = t²): the event state is (t, t²) at the cubic's root.
     assert!((hit.t - 0.6).abs() < 1e-9, "t = {}", hit.t);
