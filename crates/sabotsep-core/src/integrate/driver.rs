@@ -322,10 +322,10 @@ impl<'a> Run<'a> {
         let t_out_end = stop.map_or(t_new, |(_, ts)| ts);
         self.out
             .within_step(&mut self.sol, &self.ws, step, t_out_end);
-        if let Some((i, _)) = stop {
+        if let Some((i, t_dense)) = stop {
             let bracket = self.events.bracket(i);
             let (tab, w, e) = (self.tab, &self.w, &self.e);
-            let refined = refine_terminal(sys, tab, step, w, e, &mut self.ws, i, bracket);
+            let refined = refine_terminal(sys, tab, step, w, e, &mut self.ws, i, bracket, t_dense);
             let (t_ev, evals) = refined.map_err(|(t, source)| SolveError::Rhs { t, source })?;
             self.sol.n_fevals += evals;
             stop_at_terminal(&mut self.sol, &self.out, i, t_ev, &self.ws.y_new);

@@ -4,7 +4,7 @@
 //! bodies share one state vector; a terminal event of any petal changes that
 //! petal's mode and the integration restarts from the event state.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
@@ -13,9 +13,9 @@ use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, T
 use super::Outcome;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
+use crate::dynamics::coupled::{contact_terms, solve_rod, Part};
 use crate::dynamics::rigid_body::{derivative, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState};
-use crate::dynamics::MassProperties;
 use crate::integrate::{self, Direction, EventSpec, OdeSystem, RhsError, Status};
 
 /// An event function this close to zero at a phase's start is not a
@@ -76,8 +76,8 @@ fn rhs_err(e: impl std::fmt::Display) -> RhsError {
     RhsError::new(e.to_string())
 }
 
-fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    v.cross_matrix()
+fn singular() -> RhsError {
+    RhsError::new("the rod's coupled contact equations are singular")
 }
 
 // ---------------------------------------------------------------- geometry
@@ -117,7 +117,9 @@ struct RegimeLoads {
     /// The underside band's load about O (interaction regime only).
     underside: Option<Load>,
     /// Interaction minus Newtonian radial force (NaN in free flight), and
-    /// the interaction radial force, N (model.md §7.4).
+    /// the interaction radial force, N (model.md §7.4). The margin is only
+    /// the event function's and the output's: it is filled in by
+    /// `with_margins`, not at every stage (NaN until then).
     switch_margin: f64,
     interaction_fy: f64,
     /// The smooth piece of the regime's load formulas (model.md §3.9).
@@ -130,10 +132,9 @@ fn petal_loads(
     rod: &RodAxis,
     regime: Regime,
 ) -> Result<RegimeLoads, AeroError> {
-    let newtonian = petal::newtonian_cg(p, s)?;
     if regime == Regime::FreeFlight {
         return Ok(RegimeLoads {
-            acting: newtonian,
+            acting: petal::newtonian_cg(p, s)?,
             underside: None,
             switch_margin: f64::NAN,
             interaction_fy: f64::NAN,
@@ -156,7 +157,7 @@ fn petal_loads(
     Ok(RegimeLoads {
         acting,
         underside: Some(interaction.underside),
-        switch_margin: acting.force.y - newtonian.force.y,
+        switch_margin: f64::NAN,
         interaction_fy: acting.force.y,
         branch: interaction.branch.token(),
     })
@@ -191,6 +192,8 @@ struct Eval {
     /// The rod's acceleration and angular acceleration, N frame.
     rod_accel: (Vector3<f64>, Vector3<f64>),
     dydt: Vec<f64>,
+    /// Whether the petals' switch margins have been filled in.
+    margins: bool,
 }
 
 /// The coupled rod-and-petals system in one mode assignment
@@ -203,7 +206,19 @@ pub struct AsymmetricSystem<'a> {
     rest: Vec<Matrix3<f64>>,
     specs: Vec<EventSpec>,
     owners: Vec<(usize, Kind)>,
+    /// The latest evaluation and the (t, y) it is of.
     cache: Option<(f64, Vec<f64>, Eval)>,
+    scratch: Scratch,
+}
+
+/// The coupled solve's inputs and outputs per petal, kept between
+/// evaluations so that an evaluation allocates nothing.
+#[derive(Default)]
+struct Scratch {
+    parts: Vec<Part>,
+    held: Vec<bool>,
+    active: Vec<bool>,
+    normal: Vec<f64>,
 }
 
 impl<'a> AsymmetricSystem<'a> {
@@ -239,6 +254,7 @@ impl<'a> AsymmetricSystem<'a> {
             specs: owners.iter().map(|(_, kind)| kind.spec()).collect(),
             owners,
             cache: None,
+            scratch: Scratch::default(),
         })
     }
 
@@ -272,9 +288,9 @@ impl<'a> AsymmetricSystem<'a> {
     /// the underside channel's (which the rod shares, an internal pair),
     /// force and moment about the petal's cg, both in N (model.md §7.6).
     pub fn external_loads(&mut self, t: f64, y: &[f64]) -> Result<Vec<ForceMoment>, String> {
-        let rest = self.rest.clone();
         let cg = self.p.geometry.cg;
-        let e = self.evaluate(t, y).map_err(|e| e.message)?;
+        self.evaluate(t, y).map_err(|e| e.message)?;
+        let (rest, e) = (&self.rest, self.last());
         Ok(e.petals
             .iter()
             .enumerate()
@@ -300,13 +316,43 @@ impl<'a> AsymmetricSystem<'a> {
     fn evaluate(&mut self, t: f64, y: &[f64]) -> Result<&Eval, RhsError> {
         let hit = matches!(&self.cache, Some((tc, yc, _)) if *tc == t && yc.as_slice() == y);
         if !hit {
-            let e = self.compute(y)?;
-            self.cache = Some((t, y.to_vec(), e));
+            // The previous evaluation's vectors are reused.
+            let (mut key, reuse) = match self.cache.take() {
+                Some((_, key, e)) => (key, Some(e)),
+                None => (Vec::with_capacity(y.len()), None),
+            };
+            let e = self.compute(y, reuse)?;
+            key.clear();
+            key.extend_from_slice(y);
+            self.cache = Some((t, key, e));
         }
         Ok(&self.cache.as_ref().expect("just filled").2)
     }
 
-    fn compute(&self, y: &[f64]) -> Result<Eval, RhsError> {
+    /// `evaluate` with the switch margins of the petals in the interaction
+    /// region filled in (model.md §7.4): what events and outputs read.
+    fn with_margins(&mut self, t: f64, y: &[f64]) -> Result<&Eval, RhsError> {
+        self.evaluate(t, y)?;
+        let (p, modes) = (self.p, &self.modes);
+        let e = &mut self.cache.as_mut().expect("just evaluated").2;
+        if !e.margins {
+            for (pe, mode) in e.petals.iter_mut().zip(modes) {
+                if mode.regime == Regime::Interaction {
+                    let newtonian = petal::newtonian_cg(p, &pe.state).map_err(rhs_err)?;
+                    pe.loads.switch_margin = pe.acting.force.y - newtonian.force.y;
+                }
+            }
+            e.margins = true;
+        }
+        Ok(e)
+    }
+
+    /// The latest evaluation (after a successful `evaluate`).
+    fn last(&self) -> &Eval {
+        &self.cache.as_ref().expect("evaluated").2
+    }
+
+    fn compute(&mut self, y: &[f64], reuse: Option<Eval>) -> Result<Eval, RhsError> {
         let p = self.p;
         let n = p.geometry.count;
         let mp = p.geometry.mass_properties;
@@ -318,8 +364,14 @@ impl<'a> AsymmetricSystem<'a> {
         let u = &p.geometry.underside;
 
         // Per petal: loads, and everything the coupled solve needs, in N.
-        let mut petals = Vec::with_capacity(n);
-        let mut parts = Vec::with_capacity(n);
+        let (mut petals, mut dydt) = match reuse {
+            Some(e) => (e.petals, e.dydt),
+            None => (Vec::with_capacity(n), vec![0.0; y.len()]),
+        };
+        petals.clear();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let parts = &mut scratch.parts;
+        parts.clear();
         for k in 0..n {
             let s = self.petal_state(y, k).map_err(rhs_err)?;
             let rk = self.rest[k];
@@ -378,23 +430,33 @@ impl<'a> AsymmetricSystem<'a> {
         // The coupled solve with every resting petal in contact gives the
         // lift-off functions; a contact that would pull is dropped and the
         // solve repeated (it releases at the located event).
-        let mut active: Vec<bool> = self.modes.iter().map(|m| m.hold == Hold::OnRod).collect();
-        let held: Vec<bool> = self.modes.iter().map(|m| m.hold == Hold::Held).collect();
-        let mut sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active)?;
+        let Scratch {
+            parts,
+            held,
+            active,
+            normal,
+        } = &mut scratch;
+        active.clear();
+        active.extend(self.modes.iter().map(|m| m.hold == Hold::OnRod));
+        held.clear();
+        held.extend(self.modes.iter().map(|m| m.hold == Hold::Held));
+        normal.resize(n, 0.0);
+        let mut sol =
+            solve_rod(&rod, &rod_mp, &mp, parts, held, active, normal).ok_or_else(singular)?;
         for k in 0..n {
             if active[k] {
-                petals[k].normal = sol.normal[k];
+                petals[k].normal = normal[k];
             }
         }
-        if (0..n).any(|k| active[k] && sol.normal[k] <= 0.0) {
-            for (on, normal) in active.iter_mut().zip(&sol.normal) {
-                *on = *on && *normal > 0.0;
+        if (0..n).any(|k| active[k] && normal[k] <= 0.0) {
+            for (on, nk) in active.iter_mut().zip(normal.iter()) {
+                *on = *on && *nk > 0.0;
             }
-            sol = solve_rod(&rod, &rod_mp, &mp, &parts, &held, &active)?;
+            sol =
+                solve_rod(&rod, &rod_mp, &mp, parts, held, active, normal).ok_or_else(singular)?;
         }
 
         // Derivatives.
-        let mut dydt = vec![0.0; y.len()];
         let m = self.petal_len();
         let omega_rod = rod.omega_inertial(&rod_mp);
         for k in 0..n {
@@ -411,7 +473,7 @@ impl<'a> AsymmetricSystem<'a> {
                     (mp.mass * a, h_dot + w.cross(&pe.state.h_body))
                 }
                 _ => {
-                    let push = if active[k] { sol.normal[k] } else { 0.0 };
+                    let push = if active[k] { normal[k] } else { 0.0 };
                     let mut f = part.force;
                     let mut mo = pe.acting.moment;
                     if let Some(c) = &part.contact {
@@ -444,154 +506,15 @@ impl<'a> AsymmetricSystem<'a> {
             &mut dydt[o..o + 13],
         )
         .map_err(rhs_err)?;
+        self.scratch = scratch;
         Ok(Eval {
             petals,
             rod,
             rod_accel: (sol.accel, sol.alpha),
             dydt,
+            margins: false,
         })
     }
-}
-
-/// A petal as the coupled solve sees it, N frame.
-struct Part {
-    /// Body → N.
-    att: Matrix3<f64>,
-    /// cg position.
-    x: Vector3<f64>,
-    /// Aerodynamic force and moment about the cg.
-    force: Vector3<f64>,
-    moment: Vector3<f64>,
-    /// Angular velocity and angular momentum about the cg.
-    omega: Vector3<f64>,
-    h: Vector3<f64>,
-    /// The rod's share of the channel: force, and moment about the rod cg.
-    share: Option<(Vector3<f64>, Vector3<f64>)>,
-    contact: Option<ContactTerms>,
-}
-
-/// A resting petal's contact, N frame (model.md §4.4 with the rod moving).
-struct ContactTerms {
-    /// Outward rod normal at C.
-    normal: Vector3<f64>,
-    /// C − rod cg.
-    q: Vector3<f64>,
-    /// n̂ · (acceleration of C per unit normal force on the petal).
-    per_unit: f64,
-    /// n̂ · (acceleration of C without the contact force).
-    free_accel: f64,
-}
-
-fn contact_terms(
-    mp: &MassProperties,
-    s: &BodyState,
-    part: &Part,
-    c: &Vector3<f64>,
-    normal: Vector3<f64>,
-    q: Vector3<f64>,
-) -> ContactTerms {
-    let n_b = part.att.transpose() * normal;
-    let w = s.omega_body(mp);
-    let a_cg = part.att.transpose() * part.force * mp.inv_mass();
-    let m_b = part.att.transpose() * part.moment;
-    let w_dot = mp.omega_from_h(&(m_b - w.cross(&s.h_body)));
-    let a_c = a_cg + w_dot.cross(c) + w.cross(&w.cross(c));
-    let per = n_b * mp.inv_mass() + mp.omega_from_h(&c.cross(&n_b)).cross(c);
-    ContactTerms {
-        normal,
-        q,
-        per_unit: n_b.dot(&per),
-        free_accel: n_b.dot(&a_c),
-    }
-}
-
-struct RodSolution {
-    accel: Vector3<f64>,
-    alpha: Vector3<f64>,
-    /// Normal force per petal (0 where no contact is active).
-    normal: Vec<f64>,
-}
-
-/// The rod with its held petals as one rigid body (Newton–Euler about the
-/// rod cg), coupled to the active contacts' normal forces by the condition
-/// that each contact point's normal acceleration relative to the rod
-/// vanishes (model.md §7.6). Unknowns: a_R, α_R, N_k.
-fn solve_rod(
-    rod: &BodyState,
-    rod_mp: &MassProperties,
-    mp: &MassProperties,
-    parts: &[Part],
-    held: &[bool],
-    active: &[bool],
-) -> Result<RodSolution, RhsError> {
-    let contacts: Vec<usize> = (0..parts.len()).filter(|&k| active[k]).collect();
-    let dim = 6 + contacts.len();
-    let mut a = DMatrix::<f64>::zeros(dim, dim);
-    let mut b = DVector::<f64>::zeros(dim);
-    let w = rod.omega_inertial(rod_mp);
-    let r_rod = rod.attitude.to_rotation_matrix().into_inner();
-    let j_rod = r_rod * rod_mp.tensor() * r_rod.transpose();
-    let mut mass = rod_mp.mass;
-    let mut j_sum = j_rod;
-    let mut force = Vector3::zeros();
-    let mut moment = -w.cross(&(j_rod * w));
-    let mut coupling = Matrix3::zeros(); // Σ m_k [r_k]×
-    for (k, part) in parts.iter().enumerate() {
-        if let Some((f, m)) = part.share {
-            force += f;
-            moment += m;
-        }
-        if held[k] {
-            let r = part.x - rod.position;
-            let j = part.att * mp.tensor() * part.att.transpose();
-            let centripetal = w.cross(&w.cross(&r));
-            mass += mp.mass;
-            coupling += mp.mass * skew(&r);
-            j_sum += j - mp.mass * skew(&r) * skew(&r);
-            force += part.force - mp.mass * centripetal;
-            // The held petal's own ω × h: with ḣ_B = J Rᵀα this is its
-            // d/dt(R h) exactly, even where its ω has drifted from the rod's.
-            moment += part.moment + r.cross(&part.force)
-                - part.omega.cross(&part.h)
-                - mp.mass * r.cross(&centripetal);
-        }
-    }
-    a.view_mut((0, 0), (3, 3))
-        .copy_from(&(Matrix3::identity() * mass));
-    a.view_mut((0, 3), (3, 3)).copy_from(&(-coupling));
-    a.view_mut((3, 0), (3, 3)).copy_from(&coupling);
-    a.view_mut((3, 3), (3, 3)).copy_from(&j_sum);
-    b.rows_mut(0, 3).copy_from(&force);
-    b.rows_mut(3, 3).copy_from(&moment);
-    for (i, &k) in contacts.iter().enumerate() {
-        let c = parts[k]
-            .contact
-            .as_ref()
-            .expect("an active contact has terms");
-        let qn = c.q.cross(&c.normal);
-        let col = 6 + i;
-        for j in 0..3 {
-            // The contact pushes the rod with −N n̂ at C.
-            a[(j, col)] = c.normal[j];
-            a[(3 + j, col)] = qn[j];
-            a[(col, j)] = -c.normal[j];
-            a[(col, 3 + j)] = -qn[j];
-        }
-        a[(col, col)] = c.per_unit;
-        b[col] = c.normal.dot(&w.cross(&w.cross(&c.q))) - c.free_accel;
-    }
-    let z = a.lu().solve(&b).ok_or_else(|| {
-        RhsError::new("the rod's coupled contact equations are singular".to_string())
-    })?;
-    let mut normal = vec![0.0; parts.len()];
-    for (i, &k) in contacts.iter().enumerate() {
-        normal[k] = z[6 + i];
-    }
-    Ok(RodSolution {
-        accel: Vector3::new(z[0], z[1], z[2]),
-        alpha: Vector3::new(z[3], z[4], z[5]),
-        normal,
-    })
 }
 
 impl OdeSystem for AsymmetricSystem<'_> {
@@ -619,11 +542,11 @@ impl OdeSystem for AsymmetricSystem<'_> {
     }
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
-        let owners = self.owners.clone();
-        let delays = self.rod.release_delays.clone();
-        let e = self.evaluate(t, y).ok();
-        for (gi, (k, kind)) in g.iter_mut().zip(owners) {
-            *gi = match (&e, kind) {
+        let ok = self.with_margins(t, y).is_ok();
+        let e = ok.then(|| self.last());
+        let delays = &self.rod.release_delays;
+        for (gi, &(k, kind)) in g.iter_mut().zip(&self.owners) {
+            *gi = match (e, kind) {
                 (None, _) => f64::NAN,
                 (_, Kind::Release) => t - delays[k],
                 (Some(e), Kind::FreeFlight) => e.petals[k].loads.switch_margin,
@@ -647,10 +570,9 @@ impl Recorder {
     fn sample(&mut self, sys: &mut AsymmetricSystem, t: f64, y: &[f64]) -> Result<(), String> {
         let mp = sys.p.geometry.mass_properties;
         let rod_mp = sys.rod.rod.mass_properties;
-        let modes = sys.modes.clone();
-        let e = sys
-            .evaluate(t, y)
+        sys.with_margins(t, y)
             .map_err(|e| format!("at t = {t:.6e} s: {}", e.message))?;
+        let (e, modes) = (sys.last(), &sys.modes);
         for (k, pe) in e.petals.iter().enumerate() {
             self.petals[k].push(Sample {
                 t,
@@ -732,7 +654,7 @@ fn settle(
     for _ in 0..=3 * modes.len() {
         let mut sys = AsymmetricSystem::new(p, modes.to_vec())?;
         let e = sys
-            .evaluate(t, y)
+            .with_margins(t, y)
             .map_err(|e| format!("at t = {t:.6e} s: {}", e.message))?
             .clone();
         let mut changed = false;
