@@ -528,13 +528,16 @@ def perturbation_entries() -> list[Bad]:
         )
 
     entry = '[[perturb]]\npath = "freestream.pressure"\ndistribution = "normal"\n'
-    wild = entry + 'std = "1e6 torr"\n'  # draws the core takes, but no run survives
+    # draws the core takes, but no run survives its step limit
+    wild = entry + 'std = "5 torr"\n'
     return [
         Bad(
             "perturb:every-run-fails",
             (
                 "montecarlo",
                 "hvp_009",
+                "--set",
+                "solver.max_steps=1",
                 "--seed",
                 "1",
                 "--samples",

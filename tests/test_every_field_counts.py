@@ -33,7 +33,9 @@ ASYMMETRIC = {"simulation.discard": "asymmetric"}
 CONDITIONAL = {
     "projectile.rod_mass": ASYMMETRIC,  # the rod is a body only in asymmetric discard
     "projectile.rod_inertia": ASYMMETRIC,
-    "projectile.rod_axial_inertia": ASYMMETRIC,
+    # frictionless contact forces pass through the rod's axis: its roll inertia
+    # counts through the gyroscopic terms of a spinning rod
+    "projectile.rod_axial_inertia": {**ASYMMETRIC, "petal.spin": "300 rad/s"},
     "projectile.petal_station": ASYMMETRIC,
     "petal.iyy": ASYMMETRIC,  # the planar (symmetric) form turns about one axis only
     "petal.izz": ASYMMETRIC,

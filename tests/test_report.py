@@ -169,11 +169,12 @@ def test_the_step_counts_shown_are_the_simulations_own():
     assert old_run.steps == again.summary["n_steps"]
     assert old_run.rejected == again.summary["n_rejected"]
     # With the case's own largest step, every scheme is held to the same cap:
-    # the run's length over the cap, plus at most one step per phase restart.
+    # at least the run's length over the cap. (Steps ended at a switch of the
+    # loads, model.md §3.9, regrow over several steps, so there is no upper
+    # bound of one step per switch.)
     cap_steps = math.ceil(2.25e-3 / 1e-4 - 1e-9)
     for _, run in fig9.capped:
-        restarts = len(run.result.summary["events"])
-        assert cap_steps <= run.steps <= cap_steps + restarts, run.label
+        assert run.steps >= cap_steps, run.label
 
 
 # ---------------------------------------------------------------- the measuring logic

@@ -106,13 +106,37 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# One example per subcommand, shown at the end of its --help.
+EXAMPLES = {
+    "cases": "sabotsep cases",
+    "show": "sabotsep show hvp_009 --preset original > hvp_009_original.toml",
+    "schema": "sabotsep schema > sabotsep-case.schema.json",
+    "draw": "sabotsep draw hvp_016 -o hvp_016_petal.png",
+    "run": 'sabotsep run hvp_015 --set freestream.pressure="430 torr" --out runs/015 --plot',
+    "report": "sabotsep report paper --out report --data hvp_009=shots_009.csv",
+    "readings": "sabotsep readings hvp_009 --out runs/readings",
+    "examples": "sabotsep examples --out sabotsep-examples",
+    "sweep": "sabotsep sweep hvp_009 --vary freestream.pressure=370torr:500torr:5 --out runs/sweep",
+    "montecarlo": "sabotsep montecarlo hvp_009 --samples 200 --seed 1 --plate 3m --out runs/mc",
+    "plot": "sabotsep plot runs/sweep --x freestream.pressure --y free_flight_last_x_m",
+    "view": 'sabotsep view runs/hvp_009 --plate 1m --plate "118 in"',
+    "deck": "sabotsep deck import modified.deck -o case.toml",
+    "new": "sabotsep new -o my_sabot.toml --from hvp_009",
+    "analytic": "sabotsep analytic hvp_009 --out runs/analytic",
+    "compare": "sabotsep compare hvp_009 --data hvp_009_synthetic --out runs/cmp",
+    "calibrate": "sabotsep calibrate hvp_009 --data hvp_009_synthetic --fit pulse_factor",
+}
+
+
 class Subcommands:
-    """The subcommands' parsers: each one takes -q / -v."""
+    """The subcommands' parsers: each one takes -q / -v and shows its example."""
 
     def __init__(self, action: Any) -> None:
         self.action = action
 
     def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        kwargs.setdefault("epilog", f"example:\n  {EXAMPLES[name]}")
+        kwargs.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)
         sub: argparse.ArgumentParser = self.action.add_parser(name, **kwargs)
         verbosity_arguments(sub)
         return sub
@@ -305,7 +329,7 @@ def add_plotly_option(sub: argparse.ArgumentParser) -> None:
 def add_deck_and_new_commands(commands: Any) -> None:
     """`sabotsep deck import|export` (legacy AVCO decks) and `sabotsep new`."""
     deck = commands.add_parser("deck", help="import or export a legacy AVCO input deck")
-    actions = deck.add_subparsers(dest="deck_action", required=True)
+    actions = deck.add_subparsers(dest="deck_action", required=True, help="import or export")
     layout_help = "deck layout (default: detected on import, the case's on export)"
     to_case = actions.add_parser("import", help="read a deck, write a case file")
     to_case.add_argument(

@@ -139,6 +139,8 @@ pub struct RunSummary {
     pub stations: Vec<StationSummary>,
     pub n_steps: usize,
     pub n_rejected: usize,
+    /// Steps ended at a switch of the loads' formulas (model.md §3.9).
+    pub n_cut: usize,
     pub n_fevals: usize,
 }
 
@@ -163,6 +165,7 @@ impl RunSummary {
             stations: stations.iter().map(|&x| StationSummary::nan(x)).collect(),
             n_steps: 0,
             n_rejected: 0,
+            n_cut: 0,
             n_fevals: 0,
         }
     }
@@ -241,6 +244,7 @@ pub fn summarise(problem: &Problem, tr: &Trajectory, stations: &[f64]) -> RunSum
         stations: station_rows,
         n_steps: tr.n_steps,
         n_rejected: tr.n_rejected,
+        n_cut: tr.n_cut,
         n_fevals: tr.n_fevals,
     }
 }

@@ -70,6 +70,8 @@ pub struct RunLog {
     pub events: Vec<EventRecord>,
     pub n_steps: usize,
     pub n_rejected: usize,
+    /// Steps ended at a switch of the loads' formulas (model.md §3.9).
+    pub n_cut: usize,
     pub n_fevals: usize,
 }
 
@@ -79,6 +81,7 @@ impl RunLog {
     pub fn absorb(&mut self, sol: &Solution, regime: Regime, on_rod: bool) {
         self.n_steps += sol.n_steps;
         self.n_rejected += sol.n_rejected;
+        self.n_cut += sol.n_cut;
         self.n_fevals += sol.n_fevals;
         self.steps.extend(sol.step_log.iter().map(|s| StepEntry {
             t: s.t,
@@ -104,6 +107,8 @@ pub struct Trajectory {
     pub events: Vec<EventRecord>,
     pub n_steps: usize,
     pub n_rejected: usize,
+    /// Steps ended at a switch of the loads' formulas (model.md §3.9).
+    pub n_cut: usize,
     pub n_fevals: usize,
 }
 
@@ -253,6 +258,7 @@ impl Trajectory {
             events: log.events,
             n_steps: log.n_steps,
             n_rejected: log.n_rejected,
+            n_cut: log.n_cut,
             n_fevals: log.n_fevals,
             ..self
         }
