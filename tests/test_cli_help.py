@@ -39,3 +39,15 @@ def test_every_option_has_help_text(name):
         return missing
 
     assert undocumented(SUBCOMMANDS.choices[name]) == []
+
+
+def test_a_reader_that_leaves_early_gets_no_traceback():
+    import subprocess
+    import sys
+
+    command = [sys.executable, "-m", "sabotsep", "schema"]
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
+        assert proc.stdout is not None and proc.stderr is not None
+        proc.stdout.close()  # the reader leaves before the schema is written, as `| head` may
+        err = proc.stderr.read().decode()
+    assert "Traceback" not in err, err

@@ -6,6 +6,7 @@ import argparse
 import importlib
 import json
 import logging
+import os
 import sys
 import warnings
 from collections.abc import Callable
@@ -933,6 +934,9 @@ def main(argv: list[str] | None = None) -> int:
         except KeyboardInterrupt:
             log.error("interrupted")
             return EXIT_INTERRUPTED
+        except BrokenPipeError:  # the reader left (`sabotsep schema | head`): stop quietly
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return EXIT_RUN_FAILED
         except RuntimeError as err:  # an unreachable scheduler, a failed study setup
             if getattr(args, "verbose", 0):
                 log.exception(str(err))
