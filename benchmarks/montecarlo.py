@@ -28,9 +28,9 @@ TARGET_S = 20.0
 def phases(samples: int) -> dict[str, float]:
     """Seconds of each phase of the command, run in this process."""
     start = time.perf_counter()
-    from sabotsep import _core
     from sabotsep.case import CaseWarning, load_case
     from sabotsep.study import CasePatcher, default_perturbations
+    from sabotsep.study.executors import run_chunk
     from sabotsep.study.montecarlo import monte_carlo_case, sample_rows
     from sabotsep.study.run import DEFAULT_STATIONS_M, Study
 
@@ -47,7 +47,7 @@ def phases(samples: int) -> dict[str, float]:
     problems = [p for c in range(study.n_chunks) for p in study.problems(c)]
     out["problem JSON"] = time.perf_counter() - start
     start = time.perf_counter()
-    columns = _core.simulate_batch(problems, list(DEFAULT_STATIONS_M), 2)
+    columns = run_chunk(problems, list(DEFAULT_STATIONS_M), 2)  # what the study runs
     out["core batch, 2 threads"] = time.perf_counter() - start
     import pandas as pd
 

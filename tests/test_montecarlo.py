@@ -259,3 +259,49 @@ def test_the_failure_table_names_each_failures_kind(tmp_path):
     assert kinds.isna()[0] and frame["error"].isna()[0]
     assert kinds[1] == "invalid_field" and "models.attitude" in frame["error"][1]
     assert kinds[2] == "run" and "step" in frame["error"][2], frame["error"][2]
+
+
+@pytest.mark.parametrize("discard", ["symmetric", "asymmetric"])
+def test_study_rows_are_the_full_runs_summaries_at_the_stations(discard):
+    # A study's runs output only at the stations (model.md §12): the same
+    # steps as a run with the full output table, so every scalar of its
+    # summary is that run's exactly; its station values are the dense
+    # output's. The reference for those is a full run on a grid 100× finer
+    # (its linear interpolation 10⁴× closer to the trajectory); the study's
+    # usual 10 µs grid differs from them by its own interpolation error,
+    # Δt²·f''/8 = p(p−1)/8·(Δt/t)²·f for f growing as t^p: ≤ 2(Δt/t)²·f
+    # for p ≤ 4.5 (the petals' drift across the axis grows faster than t²).
+    from sabotsep import _core
+
+    case = monte_carlo_case(load_case("hvp_009"), discard)
+    patcher = CasePatcher(case)
+    rows = sample_rows(default_perturbations(4, discard), patcher, seed=5, count=2)
+    stations = [1.0, 3.0]
+    study = Study("montecarlo", patcher, rows, stations_m=stations)
+    table = run_study(study, None, ThreadExecutor(1))
+    grid = _core.simulate_batch(study.problems(0), stations, 1)
+    fine_case = case.with_overrides({"solver.output_interval": "0.1 us"})
+    fine_patcher = CasePatcher(fine_case)
+    fine = _core.simulate_batch([fine_patcher.problem_json(r) for r in rows], stations, 1)
+
+    assert table["error"].isna().any()  # a finished run (one may strike the rod)
+    assert "min_clearance_m" not in table  # reads the grid (docs/study.md)
+    assert set(grid) - set(table) == {"min_clearance_m"}
+    problem = patcher.problem(rows[0])
+    dt, velocity = problem["solver"]["output_interval"], problem["projectile"]["velocity"]
+    for name, values in grid.items():
+        if name == "min_clearance_m":
+            continue
+        if name.startswith("error"):
+            assert table[name].tolist() == list(values), name
+            continue
+        study_values = table[name].to_numpy()
+        if "@" not in name:
+            assert np.array_equal(study_values, values, equal_nan=True), name
+            continue
+        x = float(name.split("@")[1].rstrip("m"))
+        t = x / velocity
+        np.testing.assert_allclose(study_values, fine[name], rtol=1e-7, atol=1e-12, err_msg=name)
+        np.testing.assert_allclose(
+            study_values, values, rtol=2 * (dt / t) ** 2, atol=1e-12, err_msg=name
+        )

@@ -32,9 +32,14 @@ def run_chunk(problems: list[str], stations_m: list[float], threads: int | None)
     """Run one chunk in the core's batch; module level so workers can import it."""
     from sabotsep import _core
 
+    # A study reads each run's summary and its station values only, so its
+    # runs output at the stations and their ends, not on the output grid
+    # (model.md §12, station-only runs): the same steps, events and finals,
+    # the stations read from the dense output. The least clearance, which
+    # reads the grid, is not a study column (docs/study.md).
     # The core's arrays as they are: they pickle for the process and Dask
     # workers, and the chunk's table takes them without a conversion.
-    return dict(_core.simulate_batch(problems, list(stations_m), threads))
+    return dict(_core.simulate_batch(problems, list(stations_m), threads, stations_only=True))
 
 
 class ThreadExecutor:

@@ -762,6 +762,11 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         y.clone_from(&hit.y);
         let (k, kind) = sys.owners[event];
         let body = format!("petal{}", k + 1);
+        if matches!(kind, Kind::Pressed | Kind::RodContact) {
+            // The run ends here: its last output is the stop, whatever the
+            // output times (model.md §12).
+            rec.sample(&mut sys, t, &y)?;
+        }
         match kind {
             Kind::Pressed => {
                 return Err(format!(

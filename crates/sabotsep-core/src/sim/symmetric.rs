@@ -556,16 +556,20 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
                         contact = settle_hold(p, regime, next, t, &ye, &mut rec.log.events)?;
                         on_rod = contact.is_some();
                     }
+                    // The run ends at either strike: its last output is
+                    // the stop, whatever the output times (model.md §12).
                     "pressed_onto_rod" => {
+                        rec.sample(t, state, regime, on_rod)?;
                         return Err(format!(
                             "at t = {t:.6e} s the petal's front turned onto the rod"
-                        ))
+                        ));
                     }
                     _ => {
+                        rec.sample(t, state, regime, on_rod)?;
                         return Err(format!(
                             "at t = {t:.6e} s (x = {:.4} m) the petal struck the rod",
                             t * p.flow.velocity
-                        ))
+                        ));
                     }
                 }
                 rec.sample(t, state, regime, on_rod)?;
