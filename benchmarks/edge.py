@@ -7,7 +7,8 @@ the same figures for an earlier revision of the Python package:
   (≤ 0.5 s): wall and CPU time of fresh processes, median of 5 (CPU time
   says what the process costs when other work shares the machine);
 - a symmetric study of 10,000 runs against the core batch on the same
-  problems (≥ 80 % of its throughput);
+  problems, run as the study runs them (station-only for a study that uses
+  them) (≥ 80 % of its throughput);
 - the core batch with station-only outputs against the full output table;
 - ``sabotsep montecarlo hvp_009 --samples 10000`` (asymmetric, ≤ 20 s),
   with ``--quick`` on 1,000 samples, scaled.
@@ -66,10 +67,9 @@ print(json.dumps([statistics.median(calls), statistics.median(core)]))
 STUDY = """
 import json, sys, tempfile, time, warnings
 from pathlib import Path
-from sabotsep import _core
 from sabotsep.case import CaseWarning, load_case
 from sabotsep.study import CasePatcher, Perturbation
-from sabotsep.study.executors import ThreadExecutor
+from sabotsep.study.executors import ThreadExecutor, run_chunk
 from sabotsep.study.montecarlo import sample_rows
 from sabotsep.study.run import DEFAULT_STATIONS_M, Study, run_study
 
@@ -84,7 +84,7 @@ start = time.perf_counter()
 problems = [p for c in range(study.n_chunks) for p in study.problems(c)]
 build = time.perf_counter() - start
 start = time.perf_counter()
-_core.simulate_batch(problems, list(DEFAULT_STATIONS_M), 2)
+run_chunk(problems, list(DEFAULT_STATIONS_M), 2)  # the core batch as the study runs it
 core = time.perf_counter() - start
 with tempfile.TemporaryDirectory() as tmp:
     start = time.perf_counter()

@@ -20,8 +20,18 @@ import warnings
 from pathlib import Path
 
 # The previous version on this machine (docs/performance.md §1.1), s for
-# 10,000 samples; its phases were not measured one by one.
-PREVIOUS = {"command wall": 62.0}
+# 10,000 samples scaled from 1,000, the study's runs with the full output
+# table (load average ≈ 6 on the 2 cores, so wall times are long).
+PREVIOUS = {
+    "command wall": 846.4,
+    "imports (case, study)": 2.25,
+    "case": 0.07,
+    "draws": 1.18,
+    "problem JSON": 1.30,
+    "core batch, 2 threads": 834.3,
+    "statistics": 0.43,
+    "convergence figure": 3.01,
+}
 TARGET_S = 20.0
 
 
