@@ -20,17 +20,27 @@ import warnings
 from pathlib import Path
 
 # The previous version on this machine (docs/performance.md §1.1), s for
-# 10,000 samples; its phases were not measured one by one.
-PREVIOUS = {"command wall": 62.0}
+# 10,000 samples scaled from 1,000, the study's runs with the full output
+# table (load average ≈ 6 on the 2 cores, so wall times are long).
+PREVIOUS = {
+    "command wall": 846.4,
+    "imports (case, study)": 2.25,
+    "case": 0.07,
+    "draws": 1.18,
+    "problem JSON": 1.30,
+    "core batch, 2 threads": 834.3,
+    "statistics": 0.43,
+    "convergence figure": 3.01,
+}
 TARGET_S = 20.0
 
 
 def phases(samples: int) -> dict[str, float]:
     """Seconds of each phase of the command, run in this process."""
     start = time.perf_counter()
-    from sabotsep import _core
     from sabotsep.case import CaseWarning, load_case
     from sabotsep.study import CasePatcher, default_perturbations
+    from sabotsep.study.executors import run_chunk
     from sabotsep.study.montecarlo import monte_carlo_case, sample_rows
     from sabotsep.study.run import DEFAULT_STATIONS_M, Study
 
@@ -47,7 +57,7 @@ def phases(samples: int) -> dict[str, float]:
     problems = [p for c in range(study.n_chunks) for p in study.problems(c)]
     out["problem JSON"] = time.perf_counter() - start
     start = time.perf_counter()
-    columns = _core.simulate_batch(problems, list(DEFAULT_STATIONS_M), 2)
+    columns = run_chunk(problems, list(DEFAULT_STATIONS_M), 2)  # what the study runs
     out["core batch, 2 threads"] = time.perf_counter() - start
     import pandas as pd
 
