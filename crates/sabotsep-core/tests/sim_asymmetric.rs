@@ -8,8 +8,12 @@ mod geometry_common;
 
 use nalgebra::Vector3;
 use sabotsep_core::dynamics::state::BodyState;
-use sabotsep_core::integrate::OdeSystem;
-use sabotsep_core::models::{Attitude, Choice, Contact, Controller, Discard, Preset, Propagate};
+use sabotsep_core::dynamics::{ContactModel, ContactSprings};
+use sabotsep_core::integrate::{self, OdeSystem};
+use sabotsep_core::models::{
+    Attitude, Choice, Contact, Controller, Discard, Preset, Propagate, ReferencePressure,
+    ScoopLoading,
+};
 use sabotsep_core::sim::asymmetric::{initial_state, AsymmetricSystem, Hold, PetalMode};
 use sabotsep_core::sim::spec::*;
 use sabotsep_core::sim::summary::{summarise, RodSummary};
@@ -81,6 +85,18 @@ fn hvp_009(discard: &str, tol: f64, end_time: f64) -> ProblemSpec {
     }
 }
 
+/// The rod a million times heavier (mass and inertias).
+fn massive_rod(spec: &mut ProblemSpec) {
+    let pr = &mut spec.projectile;
+    for v in [
+        &mut pr.rod_mass,
+        &mut pr.rod_inertia,
+        &mut pr.rod_axial_inertia,
+    ] {
+        *v = v.map(|x| x * 1e6);
+    }
+}
+
 fn run(spec: &ProblemSpec) -> Trajectory {
     let out = simulate(&Problem::from_spec(spec).expect("valid problem"));
     assert!(out.error.is_none(), "run failed: {:?}", out.error);
@@ -99,6 +115,25 @@ fn series(tr: &Trajectory, body: &str, col: &str) -> Vec<(f64, f64)> {
 
 #[test]
 fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
+    reproduces_the_symmetric_run(Contact::Frictionless);
+}
+
+#[test]
+fn with_the_hinge_the_unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
+    // Two formulations of the pin (model.md §4.4.2 on a fixed rod, §7.6.4's
+    // 3×3 blocks in the rod's coupled solve), and its release to the
+    // frictionless surface.
+    reproduces_the_symmetric_run(Contact::Hinge);
+}
+
+#[test]
+fn with_the_springs_the_unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
+    // The springs as explicit internal pairs between a petal and the free
+    // rod (model.md §7.6.3) against the same springs on a fixed rod (§4.4.3).
+    reproduces_the_symmetric_run(Contact::Springs);
+}
+
+fn reproduces_the_symmetric_run(contact: Contact) {
     // The same step sequence for both: steps capped at 2 µs, far inside the
     // tolerance, so none is rejected. (With the step size left to the
     // controller the RMS error norm over 5 bodies differs from the one over
@@ -107,16 +142,40 @@ fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
     let mut sym_spec = hvp_009("symmetric", 1e-6, 2.25e-3);
     sym_spec.solver.first_step = Some(2e-6);
     sym_spec.solver.max_step = Some(2e-6);
-    // The one contact both discards have (the symmetric default is the hinge).
-    sym_spec.models.contact = Some(Contact::Frictionless);
+    sym_spec.models.contact = Some(contact);
     let mut asym_spec = sym_spec.clone();
     asym_spec.simulation.discard = Discard::Asymmetric;
+    if contact != Contact::Frictionless {
+        // Symmetric discard holds the rod on its path; an axial hold lets
+        // the petals' drag decelerate a free rod (HVP_009's petals weigh
+        // about as much as its rod), so the comparison is in the limit of
+        // a massive rod.
+        massive_rod(&mut asym_spec);
+    }
     let sym = run(&sym_spec);
     let asym = run(&asym_spec);
     assert_eq!(sym.n_rejected, 0);
-    assert_eq!(asym.n_steps, sym.n_steps);
+    // Against a massive rod, the free rod's share of the motion, ~1e-6.
+    let tol = if contact == Contact::Frictionless {
+        assert_eq!(asym.n_steps, sym.n_steps);
+        1e-9
+    } else {
+        2e-5
+    };
     let names: Vec<String> = asym.events.iter().map(|e| e.name.clone()).collect();
     println!("events: {names:?} / symmetric {:?}", sym.events);
+    // Every petal goes through the symmetric run's events at its times.
+    for e in &sym.events {
+        for k in 1..=4 {
+            let name = format!("{}:petal{k}", e.name);
+            let hit = asym.events.iter().find(|a| a.name == name);
+            assert!(
+                hit.is_some_and(|a| (a.t - e.t).abs() <= tol * e.t.max(1e-6)),
+                "{name}: symmetric at {}, asymmetric {hit:?}",
+                e.t
+            );
+        }
+    }
     let mut worst: f64 = 0.0;
     for k in 1..=4 {
         let body = format!("petal{k}");
@@ -129,7 +188,7 @@ fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
             for (t, v) in &a {
                 if let Some((_, w)) = s.iter().find(|(ts, _)| ts == t) {
                     assert!(
-                        (v - w).abs() <= 1e-9 * scale,
+                        (v - w).abs() <= tol * scale,
                         "{body} {col} at t = {t}: asymmetric {v}, symmetric {w}"
                     );
                     worst = worst.max((v - w).abs() / scale);
@@ -156,30 +215,68 @@ fn unperturbed_asymmetric_run_reproduces_the_symmetric_one() {
     );
 }
 
-/// A perturbed HVP_009: petals turning at different rates, one held.
-fn perturbed() -> Problem {
+/// A perturbed HVP_009 held by `contact`: petals turning at different
+/// rates, one held.
+fn perturbed(contact: Contact) -> Problem {
     let mut spec = hvp_009("asymmetric", 1e-8, 2.25e-3);
     spec.initial.pitch_rates = Some(vec![0.0, 20.0, 50.0, 0.0]);
     spec.initial.release_delay = Some(vec![0.0, 0.0, 0.0, 1e-4]);
+    spec.models.contact = Some(contact);
     Problem::from_spec(&spec).expect("valid problem")
+}
+
+fn mode(regime: Regime, hold: Hold) -> PetalMode {
+    PetalMode { regime, hold }
 }
 
 #[test]
 fn contact_and_channel_forces_are_internal() {
-    // d/dt Σ m v = Σ F_ext and d/dt Σ (x × m v + R h) = Σ (x × F_aero + M_aero)
-    // about N's origin (F_ext: the aerodynamic loads less the underside
-    // channel's, whose reaction the rod carries), with every attachment present at once: resting,
-    // free, held, in both regimes.
-    let p = perturbed();
-    let mode = |regime, hold| PetalMode { regime, hold };
-    let modes = vec![
-        mode(Regime::Interaction, Hold::OnRod),
-        mode(Regime::FreeFlight, Hold::OnRod),
-        mode(Regime::Interaction, Hold::Free),
-        mode(Regime::Interaction, Hold::Held),
-    ];
-    let mut sys = AsymmetricSystem::new(&p, modes).unwrap();
-    let y0 = initial_state(&p, p.asymmetric.as_ref().unwrap()).unwrap();
+    // Every attachment present at once: resting, free, held, in both regimes.
+    momentum_balance(
+        &perturbed(Contact::Frictionless),
+        vec![
+            mode(Regime::Interaction, Hold::OnRod),
+            mode(Regime::FreeFlight, Hold::OnRod),
+            mode(Regime::Interaction, Hold::Free),
+            mode(Regime::Interaction, Hold::Held),
+        ],
+    );
+}
+
+#[test]
+fn hinge_reactions_are_internal() {
+    // Pinned petals beside a released hinge (on the surface) and a held one.
+    momentum_balance(
+        &perturbed(Contact::Hinge),
+        vec![
+            mode(Regime::Interaction, Hold::Pinned),
+            mode(Regime::FreeFlight, Hold::Pinned),
+            mode(Regime::Interaction, Hold::OnRod),
+            mode(Regime::Interaction, Hold::Held),
+        ],
+    );
+}
+
+#[test]
+fn spring_forces_are_internal() {
+    momentum_balance(
+        &perturbed(Contact::Springs),
+        vec![
+            mode(Regime::Interaction, Hold::Sprung),
+            mode(Regime::FreeFlight, Hold::Sprung),
+            mode(Regime::Interaction, Hold::Free),
+            mode(Regime::Interaction, Hold::Held),
+        ],
+    );
+}
+
+/// d/dt Σ m v = Σ F_ext and d/dt Σ (x × m v + R h) = Σ (x × F_ext + M_ext)
+/// about N's origin (F_ext: the aerodynamic loads less the underside
+/// channel's, whose reaction the rod carries; the contact reactions and
+/// springs are internal pairs), at disturbed states, to 1e-12 relative.
+fn momentum_balance(p: &Problem, modes: Vec<PetalMode>) {
+    let mut sys = AsymmetricSystem::new(p, modes).unwrap();
+    let y0 = initial_state(p, p.asymmetric.as_ref().unwrap()).unwrap();
     // The balance holds for any state: take the initial one, disturbed
     // deterministically in every component (positions by ~10 µm, velocities
     // by ~1 m/s, attitudes by ~1 mrad, rates by ~1–50 rad/s).
@@ -259,6 +356,125 @@ fn contact_and_channel_forces_are_internal() {
     );
     assert!(worst.0 < 1e-12, "linear momentum residual {:e}", worst.0);
     assert!(worst.1 < 1e-12, "angular momentum residual {:e}", worst.1);
+}
+
+/// HVP_009 with the petals turning outward at different rates, so that the
+/// rod moves and turns under the contact reactions.
+fn uneven(contact: Contact, tol: f64, end_time: f64) -> ProblemSpec {
+    let mut spec = hvp_009("asymmetric", tol, end_time);
+    spec.initial.pitch_rates = Some(vec![0.0, 20.0, 50.0, 10.0]);
+    spec.models.contact = Some(contact);
+    spec
+}
+
+#[test]
+fn a_pinned_point_stays_on_its_point_of_the_moving_rod() {
+    // model.md §7.6.4: each hinge keeps its petal's aft contact on the rod's
+    // material point it started on, while the rod is pushed off its path.
+    let p = Problem::from_spec(&uneven(Contact::Hinge, 1e-11, 2.25e-3)).unwrap();
+    let modes = vec![mode(Regime::Interaction, Hold::Pinned); 4];
+    let mut sys = AsymmetricSystem::new(&p, modes).unwrap();
+    let y0 = initial_state(&p, p.asymmetric.as_ref().unwrap()).unwrap();
+    let mut opts = p.options.clone();
+    // At the steps themselves, not through the dense output's interpolant.
+    opts.t_eval = None;
+    let sol = integrate::solve(&mut sys, &p.tableau, (0.0, p.end_time), &y0, &opts)
+        .expect("the attached phase integrates");
+    let pin = |y: &[f64], k: usize| {
+        let s = sys.petal_state(y, k).unwrap();
+        let c = s.position + s.to_inertial(&(p.pivot - p.geometry.cg));
+        rest_to_inertial(std::f64::consts::FRAC_PI_2 * k as f64) * c
+    };
+    let start: Vec<_> = (0..4).map(|k| pin(&y0, k)).collect();
+    let (mut worst, mut rod_moved, mut slid) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for i in 0..sol.t.len() {
+        let y = sol.y_at(i);
+        let rod = sys.rod_state(y).unwrap();
+        rod_moved = rod_moved.max(rod.position.norm());
+        for (k, c0) in start.iter().enumerate() {
+            // The rod started at N's origin, unturned.
+            let anchor = rod.position + rod.to_inertial(c0);
+            worst = worst.max((pin(y, k) - anchor).norm());
+            slid = slid.max((pin(y, k) - c0).norm());
+        }
+    }
+    let end = sol.t.last().copied().unwrap_or(0.0);
+    println!(
+        "to t = {end:e} s ({:?}): pin off its rod point by {worst:e} m; \
+         rod moved {rod_moved:e} m, pins moved {slid:e} m in N",
+        sol.status
+    );
+    assert!(end > 1e-3, "the hinges held only to {end:e} s");
+    assert!(rod_moved > 1e-7, "the rod must move: {rod_moved:e} m");
+    assert!(worst < 1e-9, "pin drifted {worst:e} m from the rod");
+}
+
+/// Every petal's (r, α) at the end of an asymmetric run.
+fn petal_ends(p: &Problem) -> Vec<(f64, f64)> {
+    let tr = simulate(p).trajectory;
+    assert!(tr.events.is_empty(), "held throughout: {:?}", tr.events);
+    (1..=4)
+        .map(|k| {
+            let body = format!("petal{k}");
+            let r = series(&tr, &body, "r_m");
+            let a = series(&tr, &body, "alpha_deg");
+            (r.last().unwrap().1, a.last().unwrap().1)
+        })
+        .collect()
+}
+
+/// HVP_009 on its free rod held by `contact` to `end`, in the loading the
+/// hinge holds under past 1 ms (literal scoop loading, gauge pressure;
+/// under cavity loading it releases at 0.92 ms to the frictionless
+/// surface, which the springs' axial hold does not follow, model.md
+/// §4.4.3). The petals turn alike, so the rod moves only axially: the
+/// springs restrain no circumferential slip, the pin does (§7.6.3).
+fn sprung_or_pinned(contact: Contact, end: f64) -> ProblemSpec {
+    let mut spec = hvp_009("asymmetric", 1e-10, end);
+    spec.models.contact = Some(contact);
+    spec.models.scoop_loading = Some(ScoopLoading::Literal);
+    spec.models.reference_pressure = Some(ReferencePressure::Gauge);
+    spec
+}
+
+#[test]
+fn springs_on_the_free_rod_converge_to_the_hinge() {
+    // model.md §7.6.3: radial and axial springs (gap scaled as 1/k) against
+    // the pin of the coupled solve, first order in 1/k, while the petals'
+    // drag decelerates the rod through them.
+    let end = 1e-3;
+    let hinge = petal_ends(&Problem::from_spec(&sprung_or_pinned(Contact::Hinge, end)).unwrap());
+    let mut spec = sprung_or_pinned(Contact::Springs, end);
+    // A first step the stiffest springs can follow.
+    spec.solver.first_step = Some(1e-8);
+    let base = Problem::from_spec(&spec).unwrap();
+    let ContactModel::Springs(deck) = base.contact else {
+        panic!("springs expected")
+    };
+    let mut errors = Vec::new();
+    for scale in [1.0, 10.0, 100.0] {
+        let mut p = base.clone();
+        p.contact = ContactModel::Springs(ContactSprings {
+            radial: deck.radial * scale,
+            axial: deck.axial * scale,
+            gap: deck.gap / scale,
+        });
+        let ends = petal_ends(&p);
+        let error = ends
+            .iter()
+            .zip(&hinge)
+            .map(|(s, h)| ((s.0 - h.0) / h.0).abs().max(((s.1 - h.1) / h.1).abs()))
+            .fold(0.0, f64::max);
+        println!("springs ×{scale}: worst relative difference of r, α {error:e}");
+        errors.push(error);
+    }
+    for w in errors.windows(2) {
+        assert!(
+            w[1] < 0.3 * w[0] && w[1] > 0.03 * w[0],
+            "not first order: {errors:?}"
+        );
+    }
+    assert!(errors[2] < 1e-3, "{errors:?}");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! unsupported combinations are refused by name.
 
 use sabotsep_core::dynamics::{ContactModel, ContactSprings, EulerAngles313};
-use sabotsep_core::models::{Attitude, Choice, Contact, Discard, ReferencePressure, ScoopLoading};
+use sabotsep_core::models::{Choice, Contact, ReferencePressure, ScoopLoading};
 use sabotsep_core::sim::trajectory::rest_to_inertial;
 use sabotsep_core::sim::{simulate, Problem, ProblemSpec, SimError, Trajectory};
 
@@ -176,21 +176,6 @@ fn contact_choices_are_refused_by_name() {
                     .iter()
                     .all(|n| expected.contains(n)),
             "{field} = {value}: {expected}"
-        ),
-        other => panic!("expected an invalid-field error, got {other:?}"),
-    }
-    let mut s = spec("hinge", 1e-5, 1e-3);
-    s.models.attitude = Some(Attitude::Quaternion);
-    s.simulation.discard = Discard::Asymmetric;
-    s.projectile.rod_mass = Some(0.05);
-    s.projectile.rod_inertia = Some(4.2e-5);
-    s.projectile.rod_axial_inertia = Some(2.3e-7);
-    match Problem::from_spec(&s) {
-        Err(SimError::InvalidField {
-            field, expected, ..
-        }) => assert!(
-            field == "models.contact" && expected.contains("asymmetric"),
-            "{field}: {expected}"
         ),
         other => panic!("expected an invalid-field error, got {other:?}"),
     }

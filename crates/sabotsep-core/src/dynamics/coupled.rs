@@ -34,12 +34,27 @@ pub struct ContactTerms {
     pub normal: Vector3<f64>,
     /// C − rod cg.
     pub q: Vector3<f64>,
-    /// n̂ · (acceleration of C per unit normal force on the petal).
-    pub per_unit: f64,
-    /// n̂ · (acceleration of C without the contact force).
-    pub free_accel: f64,
+    pub constraint: Constraint,
 }
 
+/// What the contact holds at C (model.md §7.6.4).
+#[derive(Debug, Clone, Copy)]
+pub enum Constraint {
+    /// The frictionless contact: C's normal acceleration only (§4.4).
+    /// n̂ · (acceleration of C per unit normal force on the petal) and
+    /// n̂ · (acceleration of C without the contact force).
+    Slide { per_unit: f64, free_accel: f64 },
+    /// The hinge: C's whole acceleration (§4.4.2). The 3×3 map from the
+    /// reaction on the petal to C's acceleration (symmetric positive
+    /// definite), and C's acceleration without the reaction.
+    Pin {
+        per_unit: Matrix3<f64>,
+        free_accel: Vector3<f64>,
+    },
+}
+
+/// The contact terms of a petal resting (`pinned` false) or pinned at C
+/// (`c` = C − cg, body axes).
 pub fn contact_terms(
     mp: &MassProperties,
     s: &BodyState,
@@ -47,19 +62,31 @@ pub fn contact_terms(
     c: &Vector3<f64>,
     normal: Vector3<f64>,
     q: Vector3<f64>,
+    pinned: bool,
 ) -> ContactTerms {
-    let n_b = part.att.transpose() * normal;
     let w = s.omega_body(mp);
     let a_cg = part.att.transpose() * part.force * mp.inv_mass();
     let m_b = part.att.transpose() * part.moment;
     let w_dot = mp.omega_from_h(&(m_b - w.cross(&s.h_body)));
     let a_c = a_cg + w_dot.cross(c) + w.cross(&w.cross(c));
-    let per = n_b * mp.inv_mass() + mp.omega_from_h(&c.cross(&n_b)).cross(c);
+    let per = |e: Vector3<f64>| e * mp.inv_mass() + mp.omega_from_h(&c.cross(&e)).cross(c);
+    let constraint = if pinned {
+        let a_b = Matrix3::from_columns(&[per(Vector3::x()), per(Vector3::y()), per(Vector3::z())]);
+        Constraint::Pin {
+            per_unit: part.att * a_b * part.att.transpose(),
+            free_accel: part.att * a_c,
+        }
+    } else {
+        let n_b = part.att.transpose() * normal;
+        Constraint::Slide {
+            per_unit: n_b.dot(&per(n_b)),
+            free_accel: n_b.dot(&a_c),
+        }
+    };
     ContactTerms {
         normal,
         q,
-        per_unit: n_b.dot(&per),
-        free_accel: n_b.dot(&a_c),
+        constraint,
     }
 }
 
@@ -71,13 +98,15 @@ pub struct RodSolution {
 }
 
 /// The rod with its held petals as one rigid body (Newton–Euler about the
-/// rod cg), coupled to the active contacts' normal forces by the condition
-/// that each contact point's normal acceleration relative to the rod
-/// vanishes (model.md §7.6.4). Unknowns: z = (a_R, α_R) and N_k. Each
-/// contact's row gives N_k in terms of z, so substituting them leaves a
-/// 6×6 system for z alone (its Schur complement), solved on the stack
-/// whatever the number of petals. Writes N_k into `normal` (0 where no
-/// contact is active); `None` if the equations are singular.
+/// rod cg), coupled to the active contacts' reactions by the condition
+/// that each contact point's acceleration relative to the rod vanishes
+/// (normal component for a sliding contact, all three for a pin;
+/// model.md §7.6.4). Unknowns: z = (a_R, α_R) and the reactions. Each
+/// contact's rows give its reaction in terms of z, so substituting them
+/// leaves a 6×6 system for z alone (its Schur complement), solved on the
+/// stack whatever the number of petals. Writes each reaction on its petal
+/// (N frame) into `reaction` (0 where no contact is active); `None` if the
+/// equations are singular.
 pub fn solve_rod(
     rod: &BodyState,
     rod_mp: &MassProperties,
@@ -85,7 +114,7 @@ pub fn solve_rod(
     parts: &[Part],
     held: &[bool],
     active: &[bool],
-    normal: &mut [f64],
+    reaction: &mut [Vector3<f64>],
 ) -> Option<RodSolution> {
     let w = rod.omega_inertial(rod_mp);
     let r_rod = rod.attitude.to_rotation_matrix().into_inner();
@@ -115,8 +144,8 @@ pub fn solve_rod(
                 - mp.mass * r.cross(&centripetal);
         }
     }
-    // The rod's rows A z + Σ B_k N_k = b, B_k = (n̂_k, q_k × n̂_k): the
-    // contact pushes the rod with −N n̂ at C.
+    // The rod's rows A z + Σ B_k R_k = b, B_k = (I, [q_k]×) (6×3): the
+    // contact pushes the rod with −R_k at C.
     let mut a = Matrix6::zeros();
     a.fixed_view_mut::<3, 3>(0, 0)
         .copy_from(&(Matrix3::identity() * mass));
@@ -126,34 +155,83 @@ pub fn solve_rod(
     let mut b = Vector6::zeros();
     b.fixed_rows_mut::<3>(0).copy_from(&force);
     b.fixed_rows_mut::<3>(3).copy_from(&moment);
-    // Contact k's row −B_kᵀ z + d_k N_k = c_k (d_k its per-unit normal
-    // acceleration, > 0): N_k = (c_k + B_kᵀ z)/d_k.
-    let rows = |k: usize| {
-        let c = parts[k]
-            .contact
-            .as_ref()
-            .expect("an active contact has terms");
+    // Contact k's rows −B_kᵀ z + D_k R_k = c_k, with c_k the rod point's
+    // centripetal acceleration less C's free one and D_k the per-unit map
+    // (positive definite). A sliding contact's reaction is N n̂: its rows
+    // are these projected on n̂ (B_k n̂, scalar d_k). Either way
+    // R_k = D_k⁻¹ (c_k + B_kᵀ z).
+    let pin_rows = |q: &Vector3<f64>| {
+        let mut bk = nalgebra::Matrix6x3::zeros();
+        bk.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&Matrix3::identity());
+        bk.fixed_view_mut::<3, 3>(3, 0).copy_from(&q.cross_matrix());
+        bk
+    };
+    let slide_row = |c: &ContactTerms| {
         let mut bk = Vector6::zeros();
         bk.fixed_rows_mut::<3>(0).copy_from(&c.normal);
         bk.fixed_rows_mut::<3>(3).copy_from(&c.q.cross(&c.normal));
-        let ck = c.normal.dot(&w.cross(&w.cross(&c.q))) - c.free_accel;
-        (bk, c.per_unit, ck)
+        bk
+    };
+    let terms = |k: usize| {
+        parts[k]
+            .contact
+            .as_ref()
+            .expect("an active contact has terms")
     };
     for k in (0..parts.len()).filter(|&k| active[k]) {
-        let (bk, dk, ck) = rows(k);
-        if dk <= 0.0 || !dk.is_finite() {
-            return None;
+        let c = terms(k);
+        let centripetal = w.cross(&w.cross(&c.q));
+        match c.constraint {
+            Constraint::Slide {
+                per_unit,
+                free_accel,
+            } => {
+                if per_unit <= 0.0 || !per_unit.is_finite() {
+                    return None;
+                }
+                let bk = slide_row(c);
+                let ck = c.normal.dot(&centripetal) - free_accel;
+                a += bk * bk.transpose() / per_unit;
+                b -= bk * (ck / per_unit);
+            }
+            Constraint::Pin {
+                per_unit,
+                free_accel,
+            } => {
+                let d_inv = per_unit.cholesky()?.inverse();
+                let bk = pin_rows(&c.q);
+                let ck = centripetal - free_accel;
+                a += bk * d_inv * bk.transpose();
+                b -= bk * (d_inv * ck);
+            }
         }
-        a += bk * bk.transpose() / dk;
-        b -= bk * (ck / dk);
     }
     let z = a.lu().solve(&b)?;
-    for (k, nk) in normal.iter_mut().enumerate() {
-        *nk = if active[k] {
-            let (bk, dk, ck) = rows(k);
-            (ck + bk.dot(&z)) / dk
+    for (k, rk) in reaction.iter_mut().enumerate() {
+        *rk = if active[k] {
+            let c = terms(k);
+            let centripetal = w.cross(&w.cross(&c.q));
+            match c.constraint {
+                Constraint::Slide {
+                    per_unit,
+                    free_accel,
+                } => {
+                    let ck = c.normal.dot(&centripetal) - free_accel;
+                    c.normal * ((ck + slide_row(c).dot(&z)) / per_unit)
+                }
+                Constraint::Pin {
+                    per_unit,
+                    free_accel,
+                } => {
+                    let ck = centripetal - free_accel;
+                    per_unit
+                        .cholesky()?
+                        .solve(&(ck + pin_rows(&c.q).transpose() * z))
+                }
+            }
         } else {
-            0.0
+            Vector3::zeros()
         };
     }
     Some(RodSolution {

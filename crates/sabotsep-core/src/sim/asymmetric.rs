@@ -8,11 +8,12 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
-use super::symmetric::{free_scales, outputs_after};
+use super::symmetric::{free_scales, outputs_after, spring_stations};
 use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
+use crate::dynamics::contact::ContactModel;
 use crate::dynamics::coupled::{contact_terms, solve_rod, Part};
 use crate::dynamics::rigid_body::{derivative, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState};
@@ -31,8 +32,14 @@ const SIMULTANEOUS: f64 = 1e-9;
 pub enum Hold {
     /// Rigidly held until its release delay (moves with the rod).
     Held,
-    /// Resting on the rod at its aft contact (model.md §4.4).
+    /// Pinned to the rod at its aft contact (`models.contact = "hinge"`,
+    /// model.md §4.4.2, §7.6.3).
+    Pinned,
+    /// Resting on the rod at its aft contact, frictionless (model.md §4.4).
     OnRod,
+    /// Held by the contact springs at the underside's two ends
+    /// (`models.contact = "springs"`, model.md §4.4.3, §7.6.3).
+    Sprung,
     /// Free of the rod.
     Free,
 }
@@ -48,6 +55,7 @@ enum Kind {
     FreeFlight,
     Release,
     LiftOff,
+    HingeReleased,
     Pressed,
     RodContact,
 }
@@ -58,6 +66,7 @@ impl Kind {
             Kind::FreeFlight => ("free_flight", Direction::Falling),
             Kind::Release => ("release", Direction::Rising),
             Kind::LiftOff => ("lift_off", Direction::Falling),
+            Kind::HingeReleased => ("hinge_released", Direction::Falling),
             Kind::Pressed => ("pressed_onto_rod", Direction::Falling),
             Kind::RodContact => ("rod_contact", Direction::Falling),
         };
@@ -65,6 +74,18 @@ impl Kind {
             name,
             direction,
             terminal: true,
+        }
+    }
+}
+
+impl Hold {
+    /// How a petal that leaves the welded hold is held by the problem's
+    /// contact model (model.md §4.4.1).
+    pub fn attached(contact: ContactModel) -> Self {
+        match contact {
+            ContactModel::Frictionless => Hold::OnRod,
+            ContactModel::Hinge => Hold::Pinned,
+            ContactModel::Springs(_) => Hold::Sprung,
         }
     }
 }
@@ -177,9 +198,11 @@ struct PetalEval {
     loads: RegimeLoads,
     /// The regime's load about the cg, body axes.
     acting: Load,
-    /// The contact's normal force with every resting petal in contact, N
-    /// (NaN unless resting): the lift-off function.
-    normal: f64,
+    /// The hold's function, whose fall through zero lets the petal go
+    /// (NaN when neither resting, pinned nor sprung): the contact's radial
+    /// reaction with every resting petal in contact, N, or the springs'
+    /// g + slack − lowest station gap, m.
+    hold: f64,
     front_gap: f64,
     clearance: f64,
 }
@@ -218,7 +241,9 @@ struct Scratch {
     parts: Vec<Part>,
     held: Vec<bool>,
     active: Vec<bool>,
-    normal: Vec<f64>,
+    reaction: Vec<Vector3<f64>>,
+    /// The springs' force on each petal (N) and moment about its cg (body).
+    springs: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
 impl<'a> AsymmetricSystem<'a> {
@@ -243,6 +268,9 @@ impl<'a> AsymmetricSystem<'a> {
             match m.hold {
                 Hold::Held => owners.push((k, Kind::Release)),
                 Hold::OnRod => owners.extend([(k, Kind::LiftOff), (k, Kind::Pressed)]),
+                Hold::Pinned => owners.extend([(k, Kind::HingeReleased), (k, Kind::Pressed)]),
+                // The springs hold the front end too (as symmetric discard).
+                Hold::Sprung => owners.push((k, Kind::LiftOff)),
                 Hold::Free => owners.push((k, Kind::RodContact)),
             }
         }
@@ -370,7 +398,14 @@ impl<'a> AsymmetricSystem<'a> {
         };
         petals.clear();
         let mut scratch = std::mem::take(&mut self.scratch);
-        let parts = &mut scratch.parts;
+        let Scratch {
+            parts,
+            held,
+            active,
+            reaction,
+            springs: spring_loads,
+        } = &mut scratch;
+        spring_loads.clear();
         parts.clear();
         for k in 0..n {
             let s = self.petal_state(y, k).map_err(rhs_err)?;
@@ -403,7 +438,7 @@ impl<'a> AsymmetricSystem<'a> {
             }
             let c_rest = point_of(p, &s, &p.pivot);
             let (_, normal_rest) = axis.gap(&c_rest, p.rod_radius);
-            if mode.hold == Hold::OnRod {
+            if matches!(mode.hold, Hold::OnRod | Hold::Pinned) {
                 part.contact = Some(contact_terms(
                     &mp,
                     &s,
@@ -411,16 +446,44 @@ impl<'a> AsymmetricSystem<'a> {
                     &c_body,
                     rk * normal_rest,
                     rk * c_rest + station - rod.position,
+                    mode.hold == Hold::Pinned,
                 ));
+            }
+            let mut hold = f64::NAN;
+            let mut spring_load = (Vector3::zeros(), Vector3::zeros());
+            if let (Hold::Sprung, ContactModel::Springs(springs)) = (mode.hold, p.contact) {
+                // model.md §7.6.3: an internal pair at each station, the
+                // petal's force f and the rod's −f at the same point.
+                let mut lowest = f64::INFINITY;
+                let (mut rod_f, mut rod_m) = (Vector3::zeros(), Vector3::zeros());
+                for q in spring_stations(p) {
+                    let at = point_of(p, &s, &q);
+                    let (gap, normal) = axis.gap(&at, p.rod_radius);
+                    let at_n = rk * at + station;
+                    // The rod's material point that held the station at
+                    // t = 0 (the rod starts at N's origin, unturned).
+                    let anchor = rod.position + rod.to_inertial(&(rk * q + station));
+                    let shift = (at_n - anchor).dot(&rod_axis_n);
+                    let f = springs.force(gap, &(rk * normal), shift, &rod_axis_n);
+                    spring_load.0 += f;
+                    spring_load.1 += (q - p.geometry.cg).cross(&(att.transpose() * f));
+                    rod_f -= f;
+                    rod_m += (at_n - rod.position).cross(&(-f));
+                    lowest = lowest.min(gap);
+                }
+                hold = springs.gap + START_SLACK - lowest;
+                let (f, m) = part.share.unwrap_or_default();
+                part.share = Some((f + rod_f, m + rod_m));
             }
             let front = point_of(p, &s, &Vector3::new(0.0, u.r, u.z1));
             let aft = point_of(p, &s, &Vector3::new(0.0, u.r, u.z0));
             let front_gap = axis.gap(&front, p.rod_radius).0;
+            spring_loads.push(spring_load);
             petals.push(PetalEval {
                 state: s,
                 loads,
                 acting: act,
-                normal: f64::NAN,
+                hold,
                 front_gap,
                 clearance: front_gap.min(axis.gap(&aft, p.rod_radius).0),
             });
@@ -428,32 +491,39 @@ impl<'a> AsymmetricSystem<'a> {
         }
 
         // The coupled solve with every resting petal in contact gives the
-        // lift-off functions; a contact that would pull is dropped and the
-        // solve repeated (it releases at the located event).
-        let Scratch {
-            parts,
-            held,
-            active,
-            normal,
-        } = &mut scratch;
+        // lift-off functions (the radial reactions); a sliding contact that
+        // would pull is dropped and the solve repeated (it releases at the
+        // located event). A pin is bilateral: it acts until its release
+        // event, as in symmetric discard (model.md §7.6.4).
         active.clear();
-        active.extend(self.modes.iter().map(|m| m.hold == Hold::OnRod));
+        active.extend(
+            self.modes
+                .iter()
+                .map(|m| matches!(m.hold, Hold::OnRod | Hold::Pinned)),
+        );
         held.clear();
         held.extend(self.modes.iter().map(|m| m.hold == Hold::Held));
-        normal.resize(n, 0.0);
+        reaction.resize(n, Vector3::zeros());
+        let radial = |k: usize, r: &[Vector3<f64>]| {
+            parts[k]
+                .contact
+                .as_ref()
+                .map_or(0.0, |c| r[k].dot(&c.normal))
+        };
         let mut sol =
-            solve_rod(&rod, &rod_mp, &mp, parts, held, active, normal).ok_or_else(singular)?;
+            solve_rod(&rod, &rod_mp, &mp, parts, held, active, reaction).ok_or_else(singular)?;
         for k in 0..n {
             if active[k] {
-                petals[k].normal = normal[k];
+                petals[k].hold = radial(k, reaction);
             }
         }
-        if (0..n).any(|k| active[k] && normal[k] <= 0.0) {
-            for (on, nk) in active.iter_mut().zip(normal.iter()) {
-                *on = *on && *nk > 0.0;
+        let pulling = |k: usize| self.modes[k].hold == Hold::OnRod && petals[k].hold <= 0.0;
+        if (0..n).any(|k| active[k] && pulling(k)) {
+            for (k, on) in active.iter_mut().enumerate() {
+                *on = *on && !pulling(k);
             }
-            sol =
-                solve_rod(&rod, &rod_mp, &mp, parts, held, active, normal).ok_or_else(singular)?;
+            sol = solve_rod(&rod, &rod_mp, &mp, parts, held, active, reaction)
+                .ok_or_else(singular)?;
         }
 
         // Derivatives.
@@ -473,12 +543,12 @@ impl<'a> AsymmetricSystem<'a> {
                     (mp.mass * a, h_dot + w.cross(&pe.state.h_body))
                 }
                 _ => {
-                    let push = if active[k] { normal[k] } else { 0.0 };
-                    let mut f = part.force;
-                    let mut mo = pe.acting.moment;
-                    if let Some(c) = &part.contact {
-                        f += push * c.normal;
-                        mo += c_body.cross(&(part.att.transpose() * (push * c.normal)));
+                    let (spring_f, spring_m) = spring_loads[k];
+                    let mut f = part.force + spring_f;
+                    let mut mo = pe.acting.moment + spring_m;
+                    if active[k] {
+                        f += reaction[k];
+                        mo += c_body.cross(&(part.att.transpose() * reaction[k]));
                     }
                     (f, mo)
                 }
@@ -550,7 +620,7 @@ impl OdeSystem for AsymmetricSystem<'_> {
                 (None, _) => f64::NAN,
                 (_, Kind::Release) => t - delays[k],
                 (Some(e), Kind::FreeFlight) => e.petals[k].loads.switch_margin,
-                (Some(e), Kind::LiftOff) => e.petals[k].normal,
+                (Some(e), Kind::LiftOff | Kind::HingeReleased) => e.petals[k].hold,
                 (Some(e), Kind::Pressed) => e.petals[k].front_gap + START_SLACK,
                 (Some(e), Kind::RodContact) => e.petals[k].clearance + START_SLACK,
             };
@@ -676,10 +746,20 @@ fn settle(
                 }
                 changed = true;
             } else if m.hold == Hold::Held && t >= rod.release_delays[k] * (1.0 - 1e-12) {
-                m.hold = Hold::OnRod;
+                m.hold = Hold::attached(p.contact);
                 record("release");
                 changed = true;
-            } else if m.hold == Hold::OnRod && pe.normal <= scale {
+            } else if m.hold == Hold::Pinned && pe.hold <= scale {
+                // A released hinge leaves the petal on the rod's surface
+                // (model.md §4.4.2).
+                m.hold = Hold::OnRod;
+                record("hinge_released");
+                changed = true;
+            } else if m.hold == Hold::OnRod && pe.hold <= scale {
+                m.hold = Hold::Free;
+                record("lift_off");
+                changed = true;
+            } else if m.hold == Hold::Sprung && pe.hold <= 0.0 {
                 m.hold = Hold::Free;
                 record("lift_off");
                 changed = true;
@@ -723,7 +803,11 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         .iter()
         .map(|&d| PetalMode {
             regime: Regime::Interaction,
-            hold: if d > 0.0 { Hold::Held } else { Hold::OnRod },
+            hold: if d > 0.0 {
+                Hold::Held
+            } else {
+                Hold::attached(p.contact)
+            },
         })
         .collect();
     let mut t = 0.0;
@@ -775,7 +859,8 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
                 ))
             }
             Kind::FreeFlight => modes[k].regime = Regime::FreeFlight,
-            Kind::Release => modes[k].hold = Hold::OnRod,
+            Kind::Release => modes[k].hold = Hold::attached(p.contact),
+            Kind::HingeReleased => modes[k].hold = Hold::OnRod,
             Kind::LiftOff => modes[k].hold = Hold::Free,
         }
         rec.log.events.push(EventRecord {

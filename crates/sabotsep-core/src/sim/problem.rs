@@ -125,7 +125,7 @@ impl Problem {
         let attitude = attitude_of(&choices)?;
         let asymmetric = asymmetric_inputs(spec, choices.discard, geometry.count)?;
         let solver = solver_of(spec, &choices)?;
-        let contact = contact_model(choices.models.contact, choices.discard)?;
+        let contact = contact_model(choices.models.contact);
         let spin = initial_spin(spec.initial.spin, attitude)?;
         if !spec.initial.pitch_rate.is_finite() {
             return Err(bad(
@@ -367,10 +367,10 @@ const FT: f64 = 0.3048;
 
 /// `models.contact` (model.md §4.4). The springs carry the deck's constants
 /// (paper Table 1, lines 9–11: four stiffnesses of 1.0E+07 lbf/ft, gaps of
-/// 1.0E-04 ft; an inference, model.md §4.4.3). Asymmetric discard has the
-/// frictionless contact only so far.
-fn contact_model(choice: models::Contact, discard: Discard) -> Result<ContactModel, SimError> {
-    let contact = match choice {
+/// 1.0E-04 ft; an inference, model.md §4.4.3). Both discards have all three
+/// (model.md §7.6.3).
+fn contact_model(choice: models::Contact) -> ContactModel {
+    match choice {
         models::Contact::Frictionless => ContactModel::Frictionless,
         models::Contact::Hinge => ContactModel::Hinge,
         models::Contact::Springs => ContactModel::Springs(ContactSprings {
@@ -378,15 +378,7 @@ fn contact_model(choice: models::Contact, discard: Discard) -> Result<ContactMod
             axial: 1.0e7 * LBF_PER_FT,
             gap: 1.0e-4 * FT,
         }),
-    };
-    if discard == Discard::Asymmetric && contact != ContactModel::Frictionless {
-        return Err(bad(
-            "models.contact",
-            format!("{:?}", models::Choice::name(choice)),
-            "\"frictionless\" for simulation.discard = \"asymmetric\"",
-        ));
     }
-    Ok(contact)
 }
 
 /// `initial.spin`: a spinning petal leaves its plane of symmetry, which the

@@ -312,7 +312,7 @@ fn contact_geometry(p: &Problem, body: &impl Placement) -> (Vector3<f64>, Vector
 
 /// The spring contact's stations, about O: the underside's two ends, where
 /// it rests on the rod (model.md §4.4.3).
-fn spring_stations(p: &Problem) -> [Vector3<f64>; 2] {
+pub(super) fn spring_stations(p: &Problem) -> [Vector3<f64>; 2] {
     let u = &p.geometry.underside;
     [Vector3::new(0.0, u.r, u.z0), Vector3::new(0.0, u.r, u.z1)]
 }
