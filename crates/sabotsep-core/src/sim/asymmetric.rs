@@ -755,11 +755,9 @@ fn settle(
                 m.hold = Hold::OnRod;
                 record("hinge_released");
                 changed = true;
-            } else if m.hold == Hold::OnRod && pe.hold <= scale {
-                m.hold = Hold::Free;
-                record("lift_off");
-                changed = true;
-            } else if m.hold == Hold::Sprung && pe.hold <= 0.0 {
+            } else if (m.hold == Hold::OnRod && pe.hold <= scale)
+                || (m.hold == Hold::Sprung && pe.hold <= 0.0)
+            {
                 m.hold = Hold::Free;
                 record("lift_off");
                 changed = true;
