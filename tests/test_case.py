@@ -291,7 +291,7 @@ def test_the_contact_model_reaches_the_core():
     from sabotsep.simulation import simulate
 
     case = quiet_load("hvp_009")
-    # Unset, the contact follows the discard (the core's Contact::default_for).
+    # Unset, the contact is the preset's hinge, in both discards.
     assert case.run_choices()["models"]["contact"] == "hinge"
     asym_rod = {
         "simulation.discard": "asymmetric",
@@ -299,7 +299,7 @@ def test_the_contact_model_reaches_the_core():
         "projectile.rod_inertia": "4.2e-5 kg*m^2",
         "projectile.rod_axial_inertia": "2.3e-7 kg*m^2",
     }
-    assert case.with_overrides(asym_rod).run_choices()["models"]["contact"] == "frictionless"
+    assert case.with_overrides(asym_rod).run_choices()["models"]["contact"] == "hinge"
     sliding = case.with_overrides({"models.contact": "frictionless"})
     assert sliding.resolved().core_dict()["models"]["contact"] == "frictionless"
     assert sliding.run_choices()["models"]["contact"] == "frictionless"
@@ -315,9 +315,8 @@ def test_the_contact_model_reaches_the_core():
             "projectile.rod_axial_inertia": "2.3e-7 kg*m^2",
         }
     )
-    with pytest.raises(InvalidFieldError) as err:
-        simulate(asymmetric)
-    assert err.value.field == "models.contact" and "asymmetric" in err.value.expected
+    # Asymmetric discard carries the hinge in its coupled solve.
+    assert simulate(asymmetric, {"solver.end_time": "1e-4 s"}).error is None
 
 
 def test_unknown_model_choice():

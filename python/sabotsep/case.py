@@ -921,8 +921,7 @@ class Models(_Section):
         default=None,
         description=(
             "How the petal is held on the rod: 'frictionless', 'hinge' or 'springs' "
-            "(docs/model.md §4.4); unset: hinge for symmetric discard, frictionless for "
-            "asymmetric (§14.2)."
+            "(docs/model.md §4.4); unset: the hinge, in both discards (§14.2)."
         ),
     )
 

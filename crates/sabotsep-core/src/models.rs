@@ -264,18 +264,6 @@ impl Attitude {
     }
 }
 
-impl Contact {
-    /// The held contact by discard (model.md §4.4.1, §14.2): a grooved petal
-    /// on a grooved rod does not slide, so symmetric discard holds it at the
-    /// aft hinge; asymmetric discard has only the frictionless contact so far.
-    pub fn default_for(discard: Discard) -> Self {
-        match discard {
-            Discard::Symmetric => Contact::Hinge,
-            Discard::Asymmetric => Contact::Frictionless,
-        }
-    }
-}
-
 /// A complete set of flow-model choices: what a preset gives and a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ModelSet {
@@ -308,14 +296,9 @@ pub struct SolverSet {
 }
 
 impl Preset {
-    /// The preset's flow models for symmetric discard (paper §5; model.md §7.1).
+    /// The preset's flow models, the same for both discards (paper §5;
+    /// model.md §7.1, §14.2).
     pub fn models(self) -> ModelSet {
-        self.models_for(Discard::Symmetric)
-    }
-
-    /// The preset's flow models for a discard: the same readings, the
-    /// contact by [`Contact::default_for`] (model.md §7.1, §14.2).
-    pub fn models_for(self, discard: Discard) -> ModelSet {
         let shared = ModelSet {
             scoop_geometry: ScoopGeometry::Segments,
             detached_scoop: DetachedScoop::Linear,
@@ -333,7 +316,9 @@ impl Preset {
             pulse_base: PulseBase::Corner,
             interaction: Interaction::Paper,
             pivot: Pivot::AftEnd,
-            contact: Contact::default_for(discard),
+            // A grooved petal on a grooved rod does not slide: the aft
+            // hinge, in both discards (model.md §4.4.1, §7.6.4, §14.2).
+            contact: Contact::Hinge,
         };
         match self {
             Preset::Modified => shared,

@@ -125,9 +125,9 @@ pub struct ModelSpec {
 }
 
 impl ModelSpec {
-    /// The preset's model set for this discard with the explicit choices over it.
-    pub fn resolve(&self, discard: Discard) -> ModelSet {
-        let p = self.preset.models_for(discard);
+    /// The preset's model set with the explicit choices over it.
+    pub fn resolve(&self) -> ModelSet {
+        let p = self.preset.models();
         ModelSet {
             scoop_geometry: self.scoop_geometry.unwrap_or(p.scoop_geometry),
             detached_scoop: self.detached_scoop.unwrap_or(p.detached_scoop),
@@ -184,7 +184,7 @@ impl ProblemSpec {
         let discard = self.simulation.discard;
         RunChoices {
             preset,
-            models: self.models.resolve(discard),
+            models: self.models.resolve(),
             attitude: self
                 .models
                 .attitude
