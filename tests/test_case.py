@@ -287,7 +287,6 @@ def test_a_spinning_case_defaults_to_the_quaternion_form():
 
 
 def test_the_contact_model_reaches_the_core():
-    from sabotsep._core import InvalidFieldError
     from sabotsep.simulation import simulate
 
     case = quiet_load("hvp_009")
