@@ -51,9 +51,6 @@ def test_symmetric_summary_has_an_undisturbed_rod():
 def test_run_writes_the_rod_disturbance(tmp_path):
     sets = ["--set", "simulation.discard=asymmetric"]
     sets += ["--set", 'initial.release_delay=["0 s", "10 us", "0 s", "0 s"]']
-    # The frictionless contact: its mirror-image petals (1 and 3) let go in
-    # one event, so the rod's Y velocity stays at round-off.
-    sets += ["--set", "models.contact=frictionless"]
     assert main(["run", "hvp_009", "--out", str(tmp_path), *sets]) == EXIT_OK
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["status"] == "finished"

@@ -556,3 +556,31 @@ fn missing_rod_data_and_wrong_list_lengths_are_refused_by_name() {
         "{e}"
     );
 }
+
+#[test]
+fn mirror_image_pins_let_go_together() {
+    // Petal 2 (+Z) held for 10 µs: petals 1 and 3 are mirror images about
+    // the XZ plane. When one pin lets go the other pins' coupled reactions
+    // jump, so the simultaneous release must be judged before the change
+    // (model.md §7.6.3); otherwise petal 3 stays pinned 1.3 µs longer and
+    // the rod gains a Y velocity of 1.7e-3 of its Z velocity.
+    let mut spec = hvp_009("asymmetric", 1e-5, 1.1e-3);
+    spec.initial.release_delay = Some(vec![0.0, 1e-5, 0.0, 0.0]);
+    spec.models.contact = Some(Contact::Hinge);
+    let tr = run(&spec);
+    let time = |name: &str| tr.events.iter().find(|e| e.name == name).map(|e| e.t);
+    for kind in ["hinge_released", "lift_off", "free_flight"] {
+        let (one, three) = (
+            time(&format!("{kind}:petal1")),
+            time(&format!("{kind}:petal3")),
+        );
+        assert!(one.is_some() && one == three, "{kind}: {one:?} / {three:?}");
+    }
+    let d = rod_at_end(&spec, &tr);
+    let [vy, vz] = d.transverse_velocity_m_s;
+    println!("rod v_Y {vy:e}, v_Z {vz:e} m/s");
+    assert!(
+        vz > 1e-3 && vy.abs() < 1e-9 * vz,
+        "rod v_Y {vy:e}, v_Z {vz:e}"
+    );
+}

@@ -856,15 +856,43 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
                     t * p.flow.velocity
                 ))
             }
-            Kind::FreeFlight => modes[k].regime = Regime::FreeFlight,
-            Kind::Release => modes[k].hold = Hold::attached(p.contact),
-            Kind::HingeReleased => modes[k].hold = Hold::OnRod,
-            Kind::LiftOff => modes[k].hold = Hold::Free,
+            _ => {}
         }
-        rec.log.events.push(EventRecord {
-            name: format!("{}:{body}", kind.spec().name),
-            t,
-        });
+        // The petals whose function of the same kind is at its threshold in
+        // the state that stopped the integration, judged with the modes
+        // before the change: once one pin lets go the coupled reactions of
+        // the others jump, so a mirror-image petal judged after the change
+        // would stay pinned (model.md §7.6.3).
+        let mut g = vec![0.0; sys.owners.len()];
+        sys.events(t, &y, &mut g);
+        let forces: Vec<f64> = sys
+            .last()
+            .petals
+            .iter()
+            .map(|pe| pe.acting.force.norm())
+            .collect();
+        let together: Vec<usize> = sys
+            .owners
+            .iter()
+            .zip(&g)
+            .enumerate()
+            .filter(|&(i, (&(j, kj), &gi))| {
+                i == event || (kj == kind && gi <= SIMULTANEOUS * forces[j])
+            })
+            .map(|(_, (&(j, _), _))| j)
+            .collect();
+        for j in together {
+            match kind {
+                Kind::FreeFlight => modes[j].regime = Regime::FreeFlight,
+                Kind::Release => modes[j].hold = Hold::attached(p.contact),
+                Kind::HingeReleased => modes[j].hold = Hold::OnRod,
+                _ => modes[j].hold = Hold::Free,
+            }
+            rec.log.events.push(EventRecord {
+                name: format!("{}:petal{}", kind.spec().name, j + 1),
+                t,
+            });
+        }
         settle(p, &mut modes, t, &y, &mut rec.log.events)?;
         let m = p.attitude.state_len();
         for k in 0..p.geometry.count {
