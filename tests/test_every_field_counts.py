@@ -38,7 +38,13 @@ CONDITIONAL = {
     "petal.iyy": ASYMMETRIC,  # the planar (symmetric) form turns about one axis only
     "petal.izz": ASYMMETRIC,
     "petal.iyz": ASYMMETRIC,
-    **{f"petal.side_faces[{i}].radial": ASYMMETRIC for i in range(5)},
+    # a face's radial station moves its out-of-plane moment: it counts only
+    # once the petals leave their planes (spin; the hinge keeps an unspun
+    # asymmetric run in them)
+    **{
+        f"petal.side_faces[{i}].radial": {**ASYMMETRIC, "petal.spin": "300 rad/s"}
+        for i in range(5)
+    },
     "petal.base_angle": {"solver.end_time": "6 ms"},  # the base is exposed late
     # with T, not ρ, given, and a derived (not a given) speed of sound
     "freestream.gas_constant": {
