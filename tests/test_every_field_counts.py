@@ -42,8 +42,7 @@ CONDITIONAL = {
     # once the petals leave their planes (spin; the hinge keeps an unspun
     # asymmetric run in them)
     **{
-        f"petal.side_faces[{i}].radial": {**ASYMMETRIC, "petal.spin": "300 rad/s"}
-        for i in range(5)
+        f"petal.side_faces[{i}].radial": {**ASYMMETRIC, "petal.spin": "300 rad/s"} for i in range(5)
     },
     "petal.base_angle": {"solver.end_time": "6 ms"},  # the base is exposed late
     # with T, not ρ, given, and a derived (not a given) speed of sound
