@@ -302,6 +302,8 @@ def test_study_rows_are_the_full_runs_summaries_at_the_stations(discard):
         x = float(name.split("@")[1].rstrip("m"))
         t = x / velocity
         np.testing.assert_allclose(study_values, fine[name], rtol=1e-7, atol=1e-12, err_msg=name)
-        np.testing.assert_allclose(
-            study_values, values, rtol=2 * (dt / t) ** 2, atol=1e-12, err_msg=name
-        )
+        # The grid's linear interpolation errs relative to the motion's scale
+        # (the petals' radial displacement there), not to a small sideways part.
+        rtol = 2 * (dt / t) ** 2
+        scale = np.nanmax(np.abs(grid[f"dr_max_m@{name.split('@')[1]}"]))
+        np.testing.assert_allclose(study_values, values, rtol=rtol, atol=rtol * scale, err_msg=name)
