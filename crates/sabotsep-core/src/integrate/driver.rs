@@ -239,10 +239,7 @@ impl<'a> Run<'a> {
         };
         let mut verdict = Verdict::Take;
         if err <= 1.0 && self.branches.active() {
-            self.sol.n_fevals += self
-                .ws
-                .extend(sys, t, hs, &self.y)
-                .map_err(|source| SolveError::Rhs { t, source })?;
+            self.extend_dense(sys, hs)?;
             let step = Step {
                 t,
                 t_new,
@@ -294,6 +291,17 @@ impl<'a> Run<'a> {
         Ok(Tried::Again)
     }
 
+    /// The dense output's extra stages for the step of size `hs` from the
+    /// current state (counted as evaluations).
+    fn extend_dense<S: OdeSystem>(&mut self, sys: &mut S, hs: f64) -> Result<(), SolveError> {
+        let t = self.t;
+        self.sol.n_fevals += self
+            .ws
+            .extend(sys, t, hs, &self.y)
+            .map_err(|source| SolveError::Rhs { t, source })?;
+        Ok(())
+    }
+
     /// Take a step that passed: its events and output rows on the dense
     /// output, then move to its end (or past a branch switch). Returns
     /// whether a terminal event ended the solve.
@@ -307,10 +315,7 @@ impl<'a> Run<'a> {
         } = p;
         self.sol.n_steps += 1;
         if self.interpolates && !self.branches.active() {
-            self.sol.n_fevals += self
-                .ws
-                .extend(sys, t, hs, &self.y)
-                .map_err(|source| SolveError::Rhs { t, source })?;
+            self.extend_dense(sys, hs)?;
         }
         let step = Step {
             t,
