@@ -75,3 +75,10 @@ def test_the_viewer_without_the_extra_is_refused_naming_it(without_extras, tmp_p
 def test_run_with_view_is_refused_before_the_run_without_the_extra(without_extras, tmp_path):
     assert main(["run", "hvp_009", "--view", "--out", str(tmp_path / "run")]) == 2
     assert not (tmp_path / "run").exists()
+
+
+def test_a_submodule_is_reached_as_an_attribute_of_the_package():
+    script = "import sabotsep; print(sabotsep.case.builtin_names()[0]); sabotsep.nothing_here"
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert done.stdout.startswith("hvp_"), done.stderr
+    assert "has no attribute 'nothing_here'" in done.stderr

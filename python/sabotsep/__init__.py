@@ -8,6 +8,7 @@ are imported when first used, so that ``import sabotsep`` stays cheap.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import sys
 import types
 from typing import TYPE_CHECKING, Any
@@ -45,6 +46,10 @@ _LAZY = {
 def __getattr__(name: str) -> Any:
     module = _LAZY.get(name)
     if module is None:
+        # A submodule not imported yet (`sabotsep.case.load_case`), as when
+        # the package imported its submodules eagerly.
+        if importlib.util.find_spec(f"sabotsep.{name}") is not None:
+            return importlib.import_module(f"sabotsep.{name}")
         raise AttributeError(f"module 'sabotsep' has no attribute {name!r}")
     value = getattr(importlib.import_module(module), name)
     if name != "analytic":  # (kept by _Package)
