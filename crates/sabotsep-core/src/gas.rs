@@ -160,8 +160,14 @@ pub fn mach_from_area_ratio(
 /// `f` returns (value, slope). Newton steps that would leave the bracket
 /// (or a zero slope) fall back to bisection, so the iteration cannot diverge.
 fn solve_increasing(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64) -> f64 {
+    solve_increasing_from(f, lo, hi, 0.5 * (lo + hi))
+}
+
+/// [`solve_increasing`] with the first iterate `start` (clamped into the
+/// bracket).
+fn solve_increasing_from(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64, start: f64) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
-    let mut x = 0.5 * (lo + hi);
+    let mut x = start.clamp(lo, hi);
     for _ in 0..200 {
         let (v, slope) = f(x);
         if v == 0.0 {
@@ -173,6 +179,12 @@ fn solve_increasing(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64) -> f64 {
             hi = x;
         }
         let newton = x - v / slope;
+        // Converged: the Newton step is at rounding level. (Tested before
+        // the bracket, which a step rounding to x itself would fail, sending
+        // a converged iterate back to bisection.)
+        if slope > 0.0 && (newton - x).abs() <= 2.0 * f64::EPSILON * x.abs() {
+            return newton;
+        }
         let next = if slope > 0.0 && newton > lo && newton < hi {
             newton
         } else {
@@ -651,7 +663,8 @@ pub fn mach_from_prandtl_meyer(nu: f64, gamma: f64) -> Result<f64, GasError> {
         return Err(GasError::PrandtlMeyerOutOfRange { nu, nu_max });
     }
     let k = ((gamma + 1.0) / (gamma - 1.0)).sqrt();
-    let a = solve_increasing(
+    let start = (1.0 / hall_mach(nu / nu_max)).acos();
+    let a = solve_increasing_from(
         |a| {
             let (s, c) = a.sin_cos();
             let slope = (k * k - 1.0) * s * s / (k * k * c * c + s * s);
@@ -659,6 +672,21 @@ pub fn mach_from_prandtl_meyer(nu: f64, gamma: f64) -> Result<f64, GasError> {
         },
         0.0,
         FRAC_PI_2,
+        start,
     );
     Ok(1.0 / a.cos())
+}
+
+/// Hall's rational approximation of the inverse (Aeronautical Journal 79,
+/// 1975, pp. 417–418), within 0.06 % of M for γ = 1.4, a starting value
+/// only (model.md §2.5): M ≈ (1 + A y + B y² + C y³)/(1 + D y + E y²),
+/// y = (ν/ν_max)^(2/3).
+fn hall_mach(nu_fraction: f64) -> f64 {
+    const A: f64 = 1.3604;
+    const B: f64 = 0.0962;
+    const C: f64 = -0.5127;
+    const D: f64 = -0.6722;
+    const E: f64 = -0.3278;
+    let y = nu_fraction.cbrt().powi(2);
+    (1.0 + y * (A + y * (B + y * C))) / (1.0 + y * (D + y * E))
 }
