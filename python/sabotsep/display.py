@@ -100,7 +100,13 @@ def result_rows(result: SimulationResult) -> Rows:
         ),
     ]
     if s.get("n_steps") is not None:
-        rows.append(("steps", f"{s['n_steps']} accepted, {s.get('n_rejected', '?')} rejected"))
+        rows.append(
+            (
+                "steps",
+                f"{s['n_steps']} accepted ({s.get('n_cut', '?')} ended at a load switch),"
+                f" {s.get('n_rejected', '?')} rejected",
+            )
+        )
     rows.append(("lift-off", _scaled(s.get("lift_off_first_t_s"), "s")))
     free = s.get("free_flight_first_x_m")
     rows.append(("free flight", "not reached" if free is None else f"from x = {free:.4g} m"))

@@ -50,7 +50,9 @@ QUANTITIES: dict[str, tuple[str, str]] = {
     "min_clearance_m": ("least petal–rod clearance", "m"),
     "n_steps": ("accepted steps", ""),
     "n_rejected": ("rejected steps", ""),
+    "n_cut": ("steps ended at a load switch", ""),
     "n_fevals": ("function evaluations", ""),
+    "n_branch_evals": ("load-branch evaluations of the switch checks", ""),
     # per-station quantities (the study's `NAME@Xm` columns)
     "dr_min_m": ("least petal radial displacement", "m"),
     "dr_max_m": ("greatest petal radial displacement", "m"),

@@ -34,7 +34,7 @@ impl OdeSystem for Switching {
         };
         Ok(())
     }
-    fn branch(&mut self, t: f64, _y: &[f64]) -> Option<u64> {
+    fn branch(&mut self, t: f64, _y: &[f64], _part: usize) -> Option<u64> {
         self.named.then(|| u64::from(self.on_second_piece(t)))
     }
 }
@@ -78,6 +78,61 @@ fn a_named_jump_is_stepped_to_and_not_across() {
         assert!(
             unnamed > 10.0 * tol,
             "tol {tol:e}: unnamed error {unnamed:e}"
+        );
+    }
+}
+
+/// Two components that switch on their own: y₀′ = max(0, sin t) (a kink at
+/// π) and y₁′ = max(0, cos t) (kinks at π/2 and 3π/2), each its own part.
+struct TwoParts;
+
+impl OdeSystem for TwoParts {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, t: f64, _y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
+        dydt[0] = t.sin().max(0.0);
+        dydt[1] = t.cos().max(0.0);
+        Ok(())
+    }
+    fn branch_parts(&self) -> usize {
+        2
+    }
+    fn branch(&mut self, t: f64, _y: &[f64], part: usize) -> Option<u64> {
+        let value = if part == 0 { t.sin() } else { t.cos() };
+        Some(u64::from(value < 0.0))
+    }
+}
+
+#[test]
+fn parts_switching_at_their_own_times_are_each_stepped_to() {
+    // ∫₀⁵ max(0, sin t) dt = 2; ∫₀⁵ max(0, cos t) dt = 1 + (sin 5 + 1).
+    let exact = [2.0, 2.0 + 5f64.sin()];
+    for tol in [1e-6, 1e-8, 1e-10] {
+        let opts = Options {
+            rtol: tol,
+            atol: Atol::Scalar(tol),
+            propagate: Propagate::Higher,
+            ..Options::default()
+        };
+        let tab = builtin("dop853").unwrap();
+        let sol = solve(&mut TwoParts, &tab, (0.0, 5.0), &[0.0, 0.0], &opts).unwrap();
+        let y = sol.y_last().unwrap();
+        let err = (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs());
+        println!(
+            "two parts, tol {tol:e}: error {err:.1e}, {} cut, {} branch evaluations",
+            sol.n_cut, sol.n_branch_evals
+        );
+        // One cut per switch: π/2, π, 3π/2.
+        assert_eq!(sol.n_cut, 3, "tol {tol:e}");
+        assert!(err <= 10.0 * tol, "tol {tol:e}: error {err:e}");
+        // A probe evaluates the switching part alone: per cut, the ~40
+        // bisection probes of one part, not of both.
+        let end_checks = 2 * (sol.n_steps + 1);
+        assert!(
+            sol.n_branch_evals <= end_checks + 3 * 45,
+            "{} branch evaluations",
+            sol.n_branch_evals
         );
     }
 }

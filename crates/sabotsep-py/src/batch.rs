@@ -103,7 +103,12 @@ fn to_columns<'py>(
     }
     d.set_item("n_steps", column(py, runs, |r| r.n_steps as f64))?;
     d.set_item("n_rejected", column(py, runs, |r| r.n_rejected as f64))?;
+    d.set_item("n_cut", column(py, runs, |r| r.n_cut as f64))?;
     d.set_item("n_fevals", column(py, runs, |r| r.n_fevals as f64))?;
+    d.set_item(
+        "n_branch_evals",
+        column(py, runs, |r| r.n_branch_evals as f64),
+    )?;
     Ok(d)
 }
 

@@ -76,6 +76,7 @@ fn outcome_to_dict<'py>(py: Python<'py>, out: Outcome) -> PyResult<Bound<'py, Py
     d.set_item("n_rejected", tr.n_rejected)?;
     d.set_item("n_cut", tr.n_cut)?;
     d.set_item("n_fevals", tr.n_fevals)?;
+    d.set_item("n_branch_evals", tr.n_branch_evals)?;
     d.set_item("error", out.error)?;
     Ok(d)
 }
@@ -102,6 +103,7 @@ pub fn summary_to_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'
     d.set_item("n_rejected", s.n_rejected)?;
     d.set_item("n_cut", s.n_cut)?;
     d.set_item("n_fevals", s.n_fevals)?;
+    d.set_item("n_branch_evals", s.n_branch_evals)?;
     let events = PyList::empty(py);
     for e in &s.events {
         let ev = PyDict::new(py);

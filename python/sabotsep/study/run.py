@@ -83,7 +83,7 @@ class Study:
         for name, values in columns.items():
             data[name] = values
         frame = pd.DataFrame(data)
-        for name in ("n_steps", "n_rejected", "n_fevals"):
+        for name in ("n_steps", "n_rejected", "n_cut", "n_fevals", "n_branch_evals"):
             if name in frame:
                 frame[name] = frame[name].astype(np.int64)
         for j, i in enumerate(runs):

@@ -34,22 +34,45 @@ pub(crate) enum Verdict {
 }
 
 pub(crate) struct BranchWatch {
-    /// The branch at the current step's start (`None`: the system has none).
-    at_start: Option<u64>,
-    /// The branch at the last checked step's end.
-    at_end: Option<u64>,
-    /// The pending cut: the located bracket [before, after] of the switch
-    /// and the branch found past it.
-    cut: Option<(f64, f64, Option<u64>)>,
+    /// Each part's branch at the current step's start (empty: the system
+    /// has none).
+    at_start: Vec<u64>,
+    /// Each part's branch at the last checked step's end.
+    at_end: Vec<u64>,
+    /// The parts whose branch differs between the checked step's ends: the
+    /// only ones a probe evaluates.
+    changed: Vec<usize>,
+    /// The pending cut: the located bracket [before, after] of the switch;
+    /// the branches past it are in `past`.
+    cut: Option<(f64, f64)>,
+    past: Vec<u64>,
+    /// The changed parts' branches at the latest probe.
+    probed: Vec<u64>,
     y_dense: Vec<f64>,
+    /// Branch evaluations made (one part each), for the run's counts.
+    pub(crate) n_evals: usize,
 }
 
 impl BranchWatch {
     pub(crate) fn start<S: OdeSystem>(sys: &mut S, t: f64, y: &[f64]) -> Self {
-        let at_start = sys.branch(t, y);
+        let parts = sys.branch_parts();
+        let mut at_start = Vec::with_capacity(parts);
+        for part in 0..parts {
+            match sys.branch(t, y, part) {
+                Some(b) => at_start.push(b),
+                None => {
+                    at_start.clear();
+                    break;
+                }
+            }
+        }
         Self {
+            at_end: at_start.clone(),
+            past: at_start.clone(),
+            n_evals: at_start.len(),
             at_start,
-            at_end: at_start,
+            changed: Vec::with_capacity(parts),
+            probed: Vec::with_capacity(parts),
             cut: None,
             y_dense: vec![0.0; y.len()],
         }
@@ -57,57 +80,93 @@ impl BranchWatch {
 
     /// Does the system have branches (so its steps need dense output)?
     pub(crate) fn active(&self) -> bool {
-        self.at_start.is_some()
+        !self.at_start.is_empty()
+    }
+
+    /// The branch of `part` at (t, y), counted; a system that stops naming
+    /// its branch mid-run is read as one more branch.
+    fn probe<S: OdeSystem>(&mut self, sys: &mut S, t: f64, y: &[f64], part: usize) -> u64 {
+        self.n_evals += 1;
+        sys.branch(t, y, part).unwrap_or(u64::MAX)
     }
 
     /// The verdict on a step that passed its error test, its dense output
     /// formed. A change of branch between its ends is located by bisection
-    /// on the dense output and the step cut before it; a change at either
-    /// end (within the location tolerance) is taken as it is. The step that
-    /// ends at a cut is not checked again: the next one starts on the branch
-    /// found past the switch (chasing the switch on the shorter step's own
-    /// dense output, a rounding error away, would take steps of ~1e-15 s).
+    /// on the dense output, each probe evaluating only the parts that
+    /// changed, and the step cut before it; a change at either end (within
+    /// the location tolerance) is taken as it is. The step that ends at a
+    /// cut is not checked again: the next one starts on the branch found
+    /// past the switch (chasing the switch on the shorter step's own dense
+    /// output, a rounding error away, would take steps of ~1e-15 s).
     pub(crate) fn check<S: OdeSystem>(
         &mut self,
         sys: &mut S,
         ws: &Workspace,
         step: Step,
     ) -> Verdict {
-        let Some(start) = self.at_start else {
+        if !self.active() {
             return Verdict::Take;
-        };
+        }
         let Step { t, t_new, hs, y } = step;
         let tol = LOCATE_FRACTION * hs.abs() + 16.0 * f64::EPSILON * t.abs();
-        if let Some((before, after, past)) = self.cut.take() {
+        if let Some((before, after)) = self.cut.take() {
             if (t_new - before).abs() <= tol {
-                self.at_end = past;
+                self.at_end.clone_from(&self.past);
                 return Verdict::TakeAndRestartAt(after);
             }
         }
-        self.at_end = sys.branch(t_new, &ws.y_new);
-        if self.at_end == Some(start) {
-            return Verdict::Take;
-        }
-        let (mut before, mut after, mut past) = (t, t_new, self.at_end);
-        while (after - before).abs() > tol {
-            let mid = 0.5 * (before + after);
-            ws.dense(t, hs, y, mid, &mut self.y_dense);
-            let branch = sys.branch(mid, &self.y_dense);
-            if branch == Some(start) {
-                before = mid;
-            } else {
-                (after, past) = (mid, branch);
+        self.changed.clear();
+        for part in 0..self.at_start.len() {
+            self.at_end[part] = self.probe(sys, t_new, &ws.y_new, part);
+            if self.at_end[part] != self.at_start[part] {
+                self.changed.push(part);
             }
         }
+        if self.changed.is_empty() {
+            return Verdict::Take;
+        }
+        self.past.clone_from(&self.at_end);
+        let (mut before, mut after) = (t, t_new);
+        let changed = std::mem::take(&mut self.changed);
+        let mut y_dense = std::mem::take(&mut self.y_dense);
+        let mut probed = std::mem::take(&mut self.probed);
+        while (after - before).abs() > tol {
+            let mid = 0.5 * (before + after);
+            ws.dense(t, hs, y, mid, &mut y_dense);
+            probed.clear();
+            for &part in &changed {
+                let b = self.probe(sys, mid, &y_dense, part);
+                probed.push(b);
+            }
+            // Past the switch once any changed part has left its branch.
+            if changed
+                .iter()
+                .zip(&probed)
+                .any(|(&k, &b)| b != self.at_start[k])
+            {
+                after = mid;
+                // The branches at `after`: the unchanged parts on their
+                // start's, the changed ones as probed there.
+                self.past.clone_from(&self.at_start);
+                for (&k, &b) in changed.iter().zip(&probed) {
+                    self.past[k] = b;
+                }
+            } else {
+                before = mid;
+            }
+        }
+        self.probed = probed;
+        self.changed = changed;
+        self.y_dense = y_dense;
         if (before - t).abs() <= tol || (t_new - after).abs() <= tol {
             return Verdict::Take;
         }
-        self.cut = Some((before, after, past));
+        self.cut = Some((before, after));
         Verdict::CutAt(before)
     }
 
     /// The checked step is taken: its end's branch is the next step's start.
     pub(crate) fn advance(&mut self) {
-        self.at_start = self.at_end;
+        self.at_start.clone_from(&self.at_end);
     }
 }

@@ -55,10 +55,10 @@ pub fn solve<S: OdeSystem>(
         match stopped {
             Ok(false) => {}
             Ok(true) => break,
-            Err(error) => return Err(fail(error, run.sol)),
+            Err(error) => return Err(fail(error, run.finish())),
         }
     }
-    Ok(run.sol)
+    Ok(run.finish())
 }
 
 /// How a step attempt ended.
@@ -190,6 +190,12 @@ impl<'a> Run<'a> {
             out,
             sol,
         })
+    }
+
+    /// The solution, with the branch evaluations counted.
+    fn finish(mut self) -> Solution {
+        self.sol.n_branch_evals = self.branches.n_evals;
+        self.sol
     }
 
     fn remains(&self) -> bool {

@@ -40,6 +40,9 @@ pub struct Solution {
     /// the right-hand side's branch and taken again (model.md §3.9).
     pub n_cut: usize,
     pub n_fevals: usize,
+    /// Branch evaluations (one part's load each) of the switch checks and
+    /// their location (model.md §3.9), not in `n_fevals`.
+    pub n_branch_evals: usize,
     pub step_log: Vec<StepRecord>,
 }
 
@@ -55,6 +58,7 @@ impl Solution {
             n_rejected: 0,
             n_cut: 0,
             n_fevals: 0,
+            n_branch_evals: 0,
             step_log: Vec::new(),
         }
     }

@@ -50,11 +50,17 @@ pub trait OdeSystem {
         &[]
     }
     fn events(&mut self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
-    /// Which smooth branch of its formulas the right-hand side takes at
-    /// (t, y), as a token; `None` (the default) for one smooth everywhere.
-    /// The solver ends a step where the token changes, so that no step
-    /// straddles a kink or a jump of f (model.md §3.9).
-    fn branch(&mut self, _t: f64, _y: &[f64]) -> Option<u64> {
+    /// How many parts of the right-hand side switch branch on their own
+    /// (the petals of a coupled discard, say): a probe while a switch is
+    /// located evaluates only the parts that switched (model.md §3.9).
+    fn branch_parts(&self) -> usize {
+        1
+    }
+    /// Which smooth branch of its formulas part `part` of the right-hand
+    /// side takes at (t, y), as a token; `None` (the default) for one smooth
+    /// everywhere. The solver ends a step where a token changes, so that no
+    /// step straddles a kink or a jump of f (model.md §3.9).
+    fn branch(&mut self, _t: f64, _y: &[f64], _part: usize) -> Option<u64> {
         None
     }
 }

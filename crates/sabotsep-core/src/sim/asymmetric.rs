@@ -186,11 +186,6 @@ fn petal_loads(
 
 // ---------------------------------------------------------------- the system
 
-/// FNV-1a's 64-bit constants: the petals' branch tokens folded so that a
-/// change of any one changes the whole.
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-const FNV_PRIME: u64 = 0x0100_0000_01b3;
-
 /// One petal at one evaluation.
 #[derive(Debug, Clone)]
 struct PetalEval {
@@ -341,6 +336,28 @@ impl<'a> AsymmetricSystem<'a> {
         Vector3::new(self.rod.rod.petal_station, 0.0, 0.0)
     }
 
+    /// Petal `k`'s load branch at y, from its loads alone (model.md §3.9).
+    fn petal_branch(&self, y: &[f64], k: usize) -> Result<u64, RhsError> {
+        let p = self.p;
+        let s = self.petal_state(y, k).map_err(rhs_err)?;
+        let regime = self.modes[k].regime;
+        if regime == Regime::FreeFlight {
+            return petal::branch(p, regime, &s).map_err(rhs_err);
+        }
+        let rod = self.rod_state(y).map_err(rhs_err)?;
+        let axis = self.rod_axis(&rod, k);
+        Ok(petal_loads(p, &s, &axis, regime).map_err(rhs_err)?.branch)
+    }
+
+    /// The rod's axis in petal `k`'s rest frame.
+    fn rod_axis(&self, rod: &BodyState, k: usize) -> RodAxis {
+        let rk = self.rest[k];
+        RodAxis {
+            point: rk.transpose() * (rod.position - self.station()),
+            axis: rk.transpose() * rod.to_inertial(&Vector3::x()),
+        }
+    }
+
     fn evaluate(&mut self, t: f64, y: &[f64]) -> Result<&Eval, RhsError> {
         let hit = matches!(&self.cache, Some((tc, yc, _)) if *tc == t && yc.as_slice() == y);
         if !hit {
@@ -410,10 +427,7 @@ impl<'a> AsymmetricSystem<'a> {
         for k in 0..n {
             let s = self.petal_state(y, k).map_err(rhs_err)?;
             let rk = self.rest[k];
-            let axis = RodAxis {
-                point: rk.transpose() * (rod.position - station),
-                axis: rk.transpose() * rod_axis_n,
-            };
+            let axis = self.rod_axis(&rod, k);
             let mode = self.modes[k];
             let loads = petal_loads(p, &s, &axis, mode.regime).map_err(rhs_err)?;
             let act = loads.acting;
@@ -602,13 +616,22 @@ impl OdeSystem for AsymmetricSystem<'_> {
         &self.specs
     }
 
-    /// Every petal's load branch (model.md §3.9), folded into one token.
-    fn branch(&mut self, t: f64, y: &[f64]) -> Option<u64> {
-        let Ok(e) = self.evaluate(t, y) else {
-            return Some(u64::MAX);
-        };
-        let fold = |code: u64, pe: &PetalEval| (code ^ pe.loads.branch).wrapping_mul(FNV_PRIME);
-        Some(e.petals.iter().fold(FNV_OFFSET, fold))
+    /// Each petal's load switches on its own (model.md §3.9).
+    fn branch_parts(&self) -> usize {
+        self.p.geometry.count
+    }
+
+    /// Petal `part`'s load branch (model.md §3.9): from the evaluation at
+    /// (t, y) if there is one, else from that petal's loads alone (no other
+    /// petal's, no coupled solve). A state the loads refuse is a branch of
+    /// its own.
+    fn branch(&mut self, t: f64, y: &[f64], part: usize) -> Option<u64> {
+        if let Some((tc, yc, e)) = &self.cache {
+            if *tc == t && yc.as_slice() == y {
+                return Some(e.petals[part].loads.branch);
+            }
+        }
+        Some(self.petal_branch(y, part).unwrap_or(u64::MAX))
     }
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {

@@ -142,6 +142,8 @@ pub struct RunSummary {
     /// Steps ended at a switch of the loads' formulas (model.md §3.9).
     pub n_cut: usize,
     pub n_fevals: usize,
+    /// Load-branch evaluations of the switch checks (model.md §3.9).
+    pub n_branch_evals: usize,
 }
 
 impl RunSummary {
@@ -167,6 +169,7 @@ impl RunSummary {
             n_rejected: 0,
             n_cut: 0,
             n_fevals: 0,
+            n_branch_evals: 0,
         }
     }
 }
@@ -246,6 +249,7 @@ pub fn summarise(problem: &Problem, tr: &Trajectory, stations: &[f64]) -> RunSum
         n_rejected: tr.n_rejected,
         n_cut: tr.n_cut,
         n_fevals: tr.n_fevals,
+        n_branch_evals: tr.n_branch_evals,
     }
 }
 

@@ -252,7 +252,7 @@ impl OdeSystem for FreePhase<'_> {
 
     /// The acting load's branch (model.md §3.9); a state the loads refuse
     /// is a branch of its own.
-    fn branch(&mut self, _t: f64, y: &[f64]) -> Option<u64> {
+    fn branch(&mut self, _t: f64, y: &[f64], _part: usize) -> Option<u64> {
         if !self.branches {
             return None;
         }

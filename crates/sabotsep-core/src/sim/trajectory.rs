@@ -73,6 +73,8 @@ pub struct RunLog {
     /// Steps ended at a switch of the loads' formulas (model.md §3.9).
     pub n_cut: usize,
     pub n_fevals: usize,
+    /// Load-branch evaluations of the switch checks (model.md §3.9).
+    pub n_branch_evals: usize,
 }
 
 impl RunLog {
@@ -83,6 +85,7 @@ impl RunLog {
         self.n_rejected += sol.n_rejected;
         self.n_cut += sol.n_cut;
         self.n_fevals += sol.n_fevals;
+        self.n_branch_evals += sol.n_branch_evals;
         self.steps.extend(sol.step_log.iter().map(|s| StepEntry {
             t: s.t,
             dt: s.dt,
@@ -110,6 +113,8 @@ pub struct Trajectory {
     /// Steps ended at a switch of the loads' formulas (model.md §3.9).
     pub n_cut: usize,
     pub n_fevals: usize,
+    /// Load-branch evaluations of the switch checks (model.md §3.9).
+    pub n_branch_evals: usize,
 }
 
 /// Column names, in order, with their units in the names.
@@ -260,6 +265,7 @@ impl Trajectory {
             n_rejected: log.n_rejected,
             n_cut: log.n_cut,
             n_fevals: log.n_fevals,
+            n_branch_evals: log.n_branch_evals,
             ..self
         }
     }
