@@ -35,6 +35,11 @@ pub struct FlowState {
     pub shocks: gas::ShockStream,
     /// p*/p0 of the gas: the sonic pressure of a stagnation pressure (§2.1).
     pub sonic_pressure_ratio: f64,
+    /// ν(M∞) and ν_max, rad, and p0/p at M∞: where a Prandtl–Meyer
+    /// expansion of the freestream starts (§2.1, §2.5; model.md §6.4.4).
+    pub prandtl_meyer: f64,
+    pub prandtl_meyer_max: f64,
+    pub stagnation_ratio: f64,
 }
 
 impl FlowState {
@@ -53,6 +58,9 @@ impl FlowState {
             cp_max_modified: (pitot - free.pressure) / q,
             shocks,
             sonic_pressure_ratio: gas::sonic_ratios(g)?.pressure,
+            prandtl_meyer: gas::prandtl_meyer(mach, g)?,
+            prandtl_meyer_max: gas::prandtl_meyer_max(g)?,
+            stagnation_ratio: gas::stagnation_pressure_ratio(mach, g)?,
         })
     }
 

@@ -104,13 +104,12 @@ pub fn leeward_levels(flow: &FlowState, pitch: &Pitch) -> Result<LeewardLevels, 
     let g = flow.free.gamma;
     let base = base_pressure(flow);
     let (outer, piece) = if pitch.sin > 0.0 {
-        let nu = gas::prandtl_meyer(flow.mach, g)? + pitch.sin.atan2(pitch.cos);
-        if nu >= gas::prandtl_meyer_max(g)? {
+        let nu = flow.prandtl_meyer + pitch.sin.atan2(pitch.cos);
+        if nu >= flow.prandtl_meyer_max {
             (base, LeewardPiece::AtBase)
         } else {
             let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
-            let ratio = gas::stagnation_pressure_ratio(flow.mach, g)?
-                / gas::stagnation_pressure_ratio(m_l, g)?;
+            let ratio = flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?;
             let expanded = p_inf * ratio;
             if expanded > base {
                 (expanded, LeewardPiece::Expanding)
