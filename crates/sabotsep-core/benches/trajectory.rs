@@ -1,4 +1,5 @@
-//! One full hvp_009 trajectory (symmetric discard, modified preset, rkf78),
+//! One full hvp_009 trajectory (symmetric discard, modified preset, the
+//! default integrator; the default and the literal scoop loading),
 //! and the cost of its pieces: one stage evaluation of the petal's
 //! right-hand side, and each model's loads (model.md §6–§7).
 
@@ -14,7 +15,16 @@ use std::hint::black_box;
 const HVP_009: &str = include_str!("../tests/data/hvp_009.json");
 
 fn problem() -> Problem {
-    let spec: ProblemSpec = serde_json::from_str(HVP_009).expect("valid problem JSON");
+    problem_with(&[])
+}
+
+/// hvp_009 with these `[models]` choices written out.
+fn problem_with(models: &[(&str, &str)]) -> Problem {
+    let mut v: serde_json::Value = serde_json::from_str(HVP_009).expect("valid problem JSON");
+    for &(name, value) in models {
+        v["models"][name] = value.into();
+    }
+    let spec: ProblemSpec = serde_json::from_value(v).expect("valid problem JSON");
     Problem::from_spec(&spec).expect("valid problem")
 }
 
@@ -29,8 +39,14 @@ fn pitched_state(p: &Problem) -> BodyState {
 
 fn bench(c: &mut Criterion) {
     let p = problem();
-    c.bench_function("trajectory hvp_009 symmetric modified rkf78", |b| {
+    c.bench_function("trajectory hvp_009 symmetric modified", |b| {
         b.iter(|| black_box(simulate(black_box(&p))))
+    });
+    // The literal scoop loading solves an oblique shock on the scoop at
+    // every stage (model.md §6.4.1), which the default cavity loading does not.
+    let literal = problem_with(&[("scoop_loading", "literal")]);
+    c.bench_function("trajectory hvp_009 symmetric modified, literal scoop", |b| {
+        b.iter(|| black_box(simulate(black_box(&literal))))
     });
     // The ODE the SciPy comparison integrates (benchmarks/trajectory.py).
     let rkf78 = sabotsep_core::integrate::builtin("rkf78").expect("built-in tableau");
