@@ -45,9 +45,10 @@ fn bench(c: &mut Criterion) {
     // The literal scoop loading solves an oblique shock on the scoop at
     // every stage (model.md §6.4.1), which the default cavity loading does not.
     let literal = problem_with(&[("scoop_loading", "literal")]);
-    c.bench_function("trajectory hvp_009 symmetric modified, literal scoop", |b| {
-        b.iter(|| black_box(simulate(black_box(&literal))))
-    });
+    c.bench_function(
+        "trajectory hvp_009 symmetric modified, literal scoop",
+        |b| b.iter(|| black_box(simulate(black_box(&literal)))),
+    );
     // The ODE the SciPy comparison integrates (benchmarks/trajectory.py).
     let rkf78 = sabotsep_core::integrate::builtin("rkf78").expect("built-in tableau");
     c.bench_function(

@@ -5,8 +5,6 @@
 //! Free functions returning `Result<_, GasError>`: out-of-range input is a
 //! typed error carrying the offending value, never a NaN.
 
-mod weak_seed;
-
 use std::f64::consts::{FRAC_PI_2, PI};
 use thiserror::Error;
 
@@ -404,9 +402,6 @@ pub struct ShockStream {
     /// 1/(γ−1) and γ/(γ−1), the pitot and isentropic stagnation powers.
     pitot_power: f64,
     isentropic_power: f64,
-    /// The weak branch's sin²β against sin²θ, seeding a Newton step at
-    /// every stage (unused unless built by `with_weak_table`).
-    weak_seeds: weak_seed::SeedTable,
 }
 
 impl ShockStream {
@@ -428,71 +423,7 @@ impl ShockStream {
             sin_max: max.deflection.sin(),
             pitot_power: 1.0 / (g - 1.0),
             isentropic_power: g / (g - 1.0),
-            weak_seeds: weak_seed::SeedTable::unused(),
         })
-    }
-
-    /// The stream with the weak branch's seed table built: for a caller that
-    /// solves many weak shocks in it (a trajectory). Each interval is kept
-    /// only if seed and Newton step reproduce the closed form there to
-    /// 1e-14 relative at its ends and quarter points (model.md §2.4).
-    pub fn with_weak_table(mach: f64, gamma: f64) -> Result<Self, GasError> {
-        let mut stream = Self::new(mach, gamma)?;
-        let closed = |s2: f64| stream.sin2_beta(s2, ShockBranch::Weak);
-        let s2_max = stream.sin_max * stream.sin_max;
-        let mut table = weak_seed::SeedTable::tabulate(s2_max, |s2| {
-            let x = closed(s2);
-            (x, stream.weak_slope(s2, x))
-        });
-        for k in 0..weak_seed::INTERVALS {
-            let (lo, h) = table.interval(k);
-            let agrees = [0.0, 0.25, 0.5, 0.75, 1.0].iter().all(|&t| {
-                let s2 = lo + t * h;
-                let fast = stream.newton_step(s2, table.hermite(k, t));
-                let exact = closed(s2);
-                (fast - exact).abs() <= 1e-14 * exact
-            });
-            if agrees {
-                table.allow(k);
-            }
-        }
-        stream.weak_seeds = table;
-        Ok(stream)
-    }
-
-    /// Fraction of the intervals of 0 ≤ sin²θ ≤ sin²θ_max where the weak
-    /// branch is read from the seed table (0 for a stream built by `new`).
-    pub fn weak_table_coverage(&self) -> f64 {
-        self.weak_seeds.coverage()
-    }
-
-    /// d(sin²β)/d(sin²θ) on the weak branch, by implicit differentiation
-    /// of the cubic F(x, s) = 0, s = sin²θ: dx/ds = −F_s/F_x (infinite or
-    /// NaN where two roots merge; such intervals fail the table's check).
-    fn weak_slope(&self, s2: f64, x: f64) -> f64 {
-        let (b, c) = (self.b0 + self.b1 * s2, self.c0 + self.c1 * s2);
-        let f_x = (3.0 * x + 2.0 * b) * x + c;
-        let f_s = (self.b1 * x + self.c1) * x - self.d0;
-        -f_s / f_x
-    }
-
-    /// One Newton step on the cubic at s = sin²θ from x0, kept in [1/M², x_max].
-    fn newton_step(&self, s2: f64, x0: f64) -> f64 {
-        let b = self.b0 + self.b1 * s2;
-        let c = self.c0 + self.c1 * s2;
-        let d = self.d0 * (1.0 - s2);
-        let f = ((x0 + b) * x0 + c) * x0 + d;
-        let df = (3.0 * x0 + 2.0 * b) * x0 + c;
-        (x0 - f / df).clamp(self.x_min, self.x_max)
-    }
-
-    /// Weak-branch sin²β at sin²θ = `s2`: the seed table and a Newton step
-    /// where the table holds, else the closed form.
-    fn weak_sin2_beta(&self, s2: f64) -> f64 {
-        match self.weak_seeds.at(s2) {
-            Some(x0) => self.newton_step(s2, x0),
-            None => self.sin2_beta(s2, ShockBranch::Weak),
-        }
     }
 
     /// The shock turning the stream by `deflection` rad: wave angle and jump.
@@ -537,10 +468,7 @@ impl ShockStream {
         }
         let g = self.gamma;
         let s2 = turn.sin2;
-        let x = match branch {
-            ShockBranch::Weak => self.weak_sin2_beta(s2),
-            ShockBranch::Strong => self.sin2_beta(s2, branch),
-        };
+        let x = self.sin2_beta(s2, branch);
         let mn2 = self.normal_mach_sq(x);
         let p2_p1 = 1.0 + 2.0 * g / (g + 1.0) * (mn2 - 1.0);
         // M2² = P/Q without a square root (model.md §2.4): M2n² = n/d, and
@@ -689,4 +617,47 @@ fn hall_mach(nu_fraction: f64) -> f64 {
     const E: f64 = -0.3278;
     let y = nu_fraction.cbrt().powi(2);
     (1.0 + y * (A + y * (B + y * C))) / (1.0 + y * (D + y * E))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn halls_start_is_within_its_published_accuracy() {
+        // Against the forward function, for γ = 1.4 over 1 < M < 21: the
+        // 0.05 % Hall states (model.md §2.5), here 5.5e-4 at worst.
+        let nu_max = prandtl_meyer_max(1.4).unwrap();
+        for i in 1..2000 {
+            let m = 1.0 + 0.01 * f64::from(i);
+            let start = hall_mach(prandtl_meyer(m, 1.4).unwrap() / nu_max);
+            assert!((start / m - 1.0).abs() < 5.5e-4, "M = {m}: start {start}");
+        }
+    }
+
+    #[test]
+    fn newton_stops_once_converged() {
+        // From the bracket's middle, the inverse Prandtl–Meyer iteration
+        // converges quadratically in a handful of steps. A converged
+        // iterate whose step rounds to itself used to fall back to
+        // bisection and run on, 50 evaluations for 2 values of ν in 3.
+        let k = 6f64.sqrt();
+        let nu_max = prandtl_meyer_max(1.4).unwrap();
+        for i in 1..1000 {
+            let nu = nu_max * f64::from(i) / 1000.0;
+            let calls = std::cell::Cell::new(0);
+            let f = |a: f64| {
+                calls.set(calls.get() + 1);
+                let (s, c) = a.sin_cos();
+                let slope = (k * k - 1.0) * s * s / (k * k * c * c + s * s);
+                (prandtl_meyer_of_angle(a, k) - nu, slope)
+            };
+            let a = solve_increasing(f, 0.0, FRAC_PI_2);
+            assert!(
+                (prandtl_meyer_of_angle(a, k) - nu).abs() < 1e-14,
+                "ν = {nu}"
+            );
+            assert!(calls.get() <= 20, "ν = {nu}: {} evaluations", calls.get());
+        }
+    }
 }

@@ -280,7 +280,7 @@ proptest! {
         // pressure) against β found by bisection and the textbook jump, pitot
         // and isentropic relations written out here with powf (NACA 1135 eqs.
         // 44, 128, 132).
-        let stream = ShockStream::with_weak_table(m, g).unwrap();
+        let stream = ShockStream::new(m, g).unwrap();
         let th = frac * stream.max.deflection;
         let (p2_p1, p0_p1) = stream.pressure_and_stagnation(Turn::new(th), ShockBranch::Weak).unwrap();
         let b = beta_by_bisection(m, th, g, true);
@@ -296,8 +296,7 @@ proptest! {
         };
         prop_assert!((p2_p1 / p_ref - 1.0).abs() < 1e-6, "{} vs {}", p2_p1, p_ref);
         prop_assert!((p0_p1 / (p_ref * p0_p2) - 1.0).abs() < 1e-5, "{} vs {}", p0_p1, p_ref * p0_p2);
-        // and it is the full route's jump (closed form; the lean one may come
-        // from the seed table), with the crate's own pitot ratio
+        // and it is the full route's jump, with the crate's own pitot ratio
         let full = stream.shock(th, ShockBranch::Weak).unwrap().jump;
         prop_assert!((full.p2_p1 - p2_p1).abs() <= 1e-13 * p2_p1);
         let p0_full = full.p2_p1 * if full.mach2 > 1.0 {
@@ -313,21 +312,6 @@ proptest! {
         if frac >= 0.05 {
             prop_assert!((p0_full - p0_p1).abs() <= 1e-11 * p0_p1, "{} vs {}", p0_full, p0_p1);
         }
-    }
-
-    #[test]
-    fn weak_seed_table_and_newton_step_match_the_closed_form(m in 1.05f64..20.0, frac in 0.0f64..1.0, g in 1.05f64..1.7) {
-        // The seeded route against the closed form of the same cubic
-        // (a stream without the table): the two agree to rounding.
-        let fast = ShockStream::with_weak_table(m, g).unwrap();
-        let closed = ShockStream::new(m, g).unwrap();
-        let th = frac * fast.max.deflection;
-        let a = fast.pressure_and_stagnation(Turn::new(th), ShockBranch::Weak).unwrap();
-        let b = closed.pressure_and_stagnation(Turn::new(th), ShockBranch::Weak).unwrap();
-        // The table holds sin²β to 1e-14; p0'/p1 raises it to powers up to
-        // γ/(γ−1) ≈ 20 (γ = 1.05): a scan of 4e5 points found at most 3.3e-13.
-        prop_assert!((a.0 - b.0).abs() <= 1e-12 * b.0, "p2/p1 {} vs {}", a.0, b.0);
-        prop_assert!((a.1 - b.1).abs() <= 1e-12 * b.1, "p0/p1 {} vs {}", a.1, b.1);
     }
 
     #[test]
@@ -364,23 +348,4 @@ proptest! {
         prop_assert!(s.p02_p01 <= 1.0 + 1e-15 && s.p02_p01 > 0.0);
         prop_assert!(s.mach2 <= 1.0 + 1e-15);
     }
-}
-
-#[test]
-fn the_weak_seed_table_covers_most_deflections() {
-    // Only the ends fall back to the closed form: near θ = 0 the weak root
-    // nears the Mach wave's double root, near θ_max the strong one, and the
-    // root is ill-conditioned for any method. The table must carry the
-    // middle (else it would cost and not serve): HVP_009's stream (where
-    // the scoop's 20°-and-up deflections lie inside), a slower one, a
-    // hypersonic one, a monatomic gas.
-    for (m, g) in [(7.616, 1.4), (2.0, 1.4), (15.0, 1.4), (4.0, 5.0 / 3.0)] {
-        let stream = ShockStream::with_weak_table(m, g).unwrap();
-        let c = stream.weak_table_coverage();
-        assert!(c >= 0.6, "M = {m}, gamma = {g}: {c}");
-    }
-    assert_eq!(
-        ShockStream::new(7.6, 1.4).unwrap().weak_table_coverage(),
-        0.0
-    );
 }

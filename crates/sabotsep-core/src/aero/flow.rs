@@ -30,8 +30,8 @@ pub struct FlowState {
     pub pitot: f64,
     /// Modified-Newtonian Cp_max = (p0' − p∞)/q∞ (model.md §6.2).
     pub cp_max_modified: f64,
-    /// Attached oblique shocks in this stream (θ_max, the cubic's
-    /// coefficients and the weak branch's seed table prepared).
+    /// Attached oblique shocks in this stream (θ_max and the cubic's
+    /// coefficients prepared).
     pub shocks: gas::ShockStream,
     /// p*/p0 of the gas: the sonic pressure of a stagnation pressure (§2.1).
     pub sonic_pressure_ratio: f64,
@@ -48,7 +48,7 @@ impl FlowState {
         let mach = velocity / free.speed_of_sound;
         let q = 0.5 * free.density * velocity * velocity;
         let pitot = free.pressure * gas::pitot_pressure_ratio(mach, g)?;
-        let shocks = gas::ShockStream::with_weak_table(mach, g)?;
+        let shocks = gas::ShockStream::new(mach, g)?;
         Ok(Self {
             free,
             velocity,
