@@ -18,7 +18,10 @@ Run after a release install (``pip install .``), from the repository:
 revision's ``python/sabotsep`` is exported (git archive) beside the current
 one, given the installed core extension, and every figure is measured for
 both, alternately, in fresh processes. Both trees are byte-compiled first,
-as an install does. No test times anything; this prints the figures.
+as an install does. ``--before-python PY`` instead measures an earlier
+release installed whole, core included, in another environment (PY its
+interpreter, e.g. a venv where ``pip install .`` was run on that revision).
+No test times anything; this prints the figures.
 """
 
 from __future__ import annotations
@@ -109,19 +112,24 @@ print(json.dumps(out))
 
 
 class Tree:
-    """A Python package tree to measure: its label and its PYTHONPATH entry."""
+    """A sabotsep to measure: its label, the interpreter that runs it and
+    the PYTHONPATH entry it is imported from (None: as installed there)."""
 
-    def __init__(self, label: str, path: Path) -> None:
-        self.label, self.path = label, path
+    def __init__(self, label: str, path: Path | None, python: str = sys.executable) -> None:
+        self.label, self.path, self.python = label, path, python
 
     def env(self) -> dict[str, str]:
+        if self.path is None:
+            return {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
         return {**os.environ, "PYTHONPATH": str(self.path)}
 
     def process(self, argv: list[str]) -> tuple[float, float]:
-        """Wall and CPU seconds of one fresh process."""
+        """Wall and CPU seconds of one fresh process of `argv` (after the
+        interpreter)."""
+        argv = [self.python, *argv]
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
-        subprocess.run(argv, check=True, capture_output=True, env=self.env(), cwd=self.path)
+        subprocess.run(argv, check=True, capture_output=True, env=self.env(), cwd=REPO)
         wall = time.perf_counter() - start
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -129,12 +137,12 @@ class Tree:
 
     def script(self, code: str, *args: str) -> object:
         done = subprocess.run(
-            [sys.executable, "-c", code, *args],
+            [self.python, "-c", code, *args],
             check=True,
             capture_output=True,
             text=True,
             env=self.env(),
-            cwd=self.path,
+            cwd=REPO,
         )
         return json.loads(done.stdout.strip().splitlines()[-1])
 
@@ -162,6 +170,11 @@ def medians(samples: list[tuple[float, float]]) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--before", metavar="REV", help="also measure this git revision")
+    parser.add_argument(
+        "--before-python",
+        metavar="PY",
+        help="also measure the sabotsep installed for this interpreter (an earlier release)",
+    )
     parser.add_argument("--quick", action="store_true", help="1,000 Monte Carlo samples, scaled")
     parser.add_argument("--skip-montecarlo", action="store_true")
     parser.add_argument("--repeat", type=int, default=200)
@@ -170,21 +183,23 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        trees = [Tree("now", REPO / "python")]
+        trees = [Tree("now (installed)", None)]
         if args.before:
             trees.insert(0, export(args.before, tmp))
+        if args.before_python:
+            trees.insert(0, Tree("before (installed)", None, args.before_python))
         for tree in trees:
-            compileall.compile_dir(tree.path / "sabotsep", quiet=1)
+            if tree.path is not None:
+                compileall.compile_dir(tree.path / "sabotsep", quiet=1)
         rows: dict[str, dict[str, str]] = {}
 
         def put(what: str, tree: Tree, text: str) -> None:
             rows.setdefault(what, {})[tree.label] = text
 
-        py = sys.executable
         processes = {
-            "import sabotsep (wall / cpu s)": ([py, "-c", "import sabotsep"], "import"),
+            "import sabotsep (wall / cpu s)": (["-c", "import sabotsep"], "import"),
             "sabotsep run hvp_009 (wall / cpu s)": (
-                [py, "-m", "sabotsep.cli", "run", "hvp_009", "--out", str(tmp / "r"), "--force"],
+                ["-m", "sabotsep.cli", "run", "hvp_009", "--out", str(tmp / "r"), "--force"],
                 "run",
             ),
         }
@@ -225,7 +240,7 @@ def main() -> None:
         )
         if not args.skip_montecarlo:
             samples_n = 1_000 if args.quick else 10_000
-            argv = [py, "-m", "sabotsep.cli", "montecarlo", "hvp_009", "--samples", str(samples_n)]
+            argv = ["-m", "sabotsep.cli", "montecarlo", "hvp_009", "--samples", str(samples_n)]
             argv += ["--seed", "1", "--out", str(tmp / "mc")]
             for tree in trees:
                 shutil.rmtree(tmp / "mc", ignore_errors=True)

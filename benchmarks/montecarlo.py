@@ -19,18 +19,18 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version on this machine (docs/performance.md §1.1), s for
-# 10,000 samples scaled from 1,000, the study's runs with the full output
-# table (load average ≈ 6 on the 2 cores, so wall times are long).
+# The previous version on this machine (docs/performance.md §1.1): revision
+# 24363dd installed in its own environment and run by this script on the
+# idle machine (load average ≈ 1.2), s for 10,000 samples scaled from 1,000.
 PREVIOUS = {
-    "command wall": 846.4,
-    "imports (case, study)": 2.25,
-    "case": 0.07,
-    "draws": 1.18,
-    "problem JSON": 1.30,
-    "core batch, 2 threads": 834.3,
-    "statistics": 0.43,
-    "convergence figure": 3.01,
+    "command wall": 205.9,
+    "imports (case, study)": 0.91,
+    "case": 0.01,
+    "draws": 0.72,
+    "problem JSON": 0.74,
+    "core batch, 2 threads": 200.7,
+    "statistics": 0.21,
+    "convergence figure": 1.89,
 }
 TARGET_S = 20.0
 

@@ -63,6 +63,19 @@ def test_a_cache_of_another_pint_is_not_read(tmp_path):
     assert UnitFacts(path).get("ft") is None
 
 
+def test_each_pint_installation_has_its_own_cache_file(tmp_path, monkeypatch):
+    # Two environments used in turn must not overwrite each other's cache.
+    from sabotsep import units
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(units, "_pint_tag", lambda: ["/venv-a/pint/__init__.py", 1])
+    a = units._cache_file()
+    monkeypatch.setattr(units, "_pint_tag", lambda: ["/venv-b/pint/__init__.py", 1])
+    b = units._cache_file()
+    assert a is not None and b is not None and a != b
+    assert a.parent == b.parent == tmp_path / "sabotsep"
+
+
 def test_a_value_is_a_pint_quantity_for_everything_else():
     q = parse_quantity("0.0353 ft", "length")
     assert isinstance(q, Value) and q.magnitude == 0.0353

@@ -15,6 +15,7 @@ message and any arithmetic on a value go to pint.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -184,8 +185,15 @@ def _pint_tag() -> list[Any] | None:
 
 
 def _cache_file() -> Path | None:
+    """The cached answers of the installed pint: a file per pint
+    installation, so that environments with their own pint (two venvs used
+    in turn) do not overwrite each other's and import pint again."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "sabotsep" / "units.json" if base else None
+    tag = _pint_tag()
+    if not base or tag is None:
+        return None
+    digest = hashlib.sha256(json.dumps(tag).encode()).hexdigest()[:16]
+    return Path(base) / "sabotsep" / f"units-{digest}.json"
 
 
 _FACTS: list[UnitFacts] = []
