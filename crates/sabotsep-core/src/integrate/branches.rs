@@ -46,8 +46,6 @@ pub(crate) struct BranchWatch {
     /// the branches past it are in `past`.
     cut: Option<(f64, f64)>,
     past: Vec<u64>,
-    /// The changed parts' branches at the latest probe.
-    probed: Vec<u64>,
     y_dense: Vec<f64>,
     /// Branch evaluations made (one part each), for the run's counts.
     pub(crate) n_evals: usize,
@@ -72,7 +70,6 @@ impl BranchWatch {
             n_evals: at_start.len(),
             at_start,
             changed: Vec::with_capacity(parts),
-            probed: Vec::with_capacity(parts),
             cut: None,
             y_dense: vec![0.0; y.len()],
         }
@@ -127,35 +124,32 @@ impl BranchWatch {
         }
         self.past.clone_from(&self.at_end);
         let (mut before, mut after) = (t, t_new);
-        let changed = std::mem::take(&mut self.changed);
         let mut y_dense = std::mem::take(&mut self.y_dense);
-        let mut probed = std::mem::take(&mut self.probed);
+        let mut changed = std::mem::take(&mut self.changed);
         while (after - before).abs() > tol {
             let mid = 0.5 * (before + after);
             ws.dense(t, hs, y, mid, &mut y_dense);
-            probed.clear();
-            for &part in &changed {
-                let b = self.probe(sys, mid, &y_dense, part);
-                probed.push(b);
-            }
-            // Past the switch once any changed part has left its branch.
-            if changed
+            // Past the switch once any changed part has left its branch;
+            // the part found to have left is asked first at the next probe.
+            let moved = changed
                 .iter()
-                .zip(&probed)
-                .any(|(&k, &b)| b != self.at_start[k])
-            {
+                .position(|&k| self.probe(sys, mid, &y_dense, k) != self.at_start[k]);
+            if let Some(i) = moved {
+                changed.swap(0, i);
                 after = mid;
-                // The branches at `after`: the unchanged parts on their
-                // start's, the changed ones as probed there.
-                self.past.clone_from(&self.at_start);
-                for (&k, &b) in changed.iter().zip(&probed) {
-                    self.past[k] = b;
-                }
             } else {
                 before = mid;
             }
         }
-        self.probed = probed;
+        if after != t_new {
+            // The branches at `after`: the unchanged parts on their start's,
+            // the changed ones as found there.
+            ws.dense(t, hs, y, after, &mut y_dense);
+            self.past.clone_from(&self.at_start);
+            for &k in &changed {
+                self.past[k] = self.probe(sys, after, &y_dense, k);
+            }
+        }
         self.changed = changed;
         self.y_dense = y_dense;
         if (before - t).abs() <= tol || (t_new - after).abs() <= tol {
