@@ -2,7 +2,7 @@
 --samples 10000`` (target ≤ 20 s wall on a 2-core machine), and where its
 time goes: imports, drawing the samples, building the problems, the core
 batch, the statistics and the convergence figure. Each figure is printed
-with the previous version's beside it (docs/performance.md §1.1).
+with the previous version's beside it (docs/performance.md §1.0, §1.2).
 
 Run after a release install (``pip install .``):
 ``python benchmarks/montecarlo.py`` (``--samples N`` to scale from fewer).
@@ -19,7 +19,7 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version on this machine (docs/performance.md §1.1): revision
+# The previous version on this machine (docs/performance.md §1.0): revision
 # 24363dd installed in its own environment and run by this script on the
 # idle machine (load average ≈ 1.2), s for 10,000 samples scaled from 1,000.
 PREVIOUS = {
