@@ -584,3 +584,45 @@ fn mirror_image_pins_let_go_together() {
         "rod v_Y {vy:e}, v_Z {vz:e}"
     );
 }
+
+#[test]
+fn a_petals_branch_alone_is_the_one_of_the_whole_evaluation() {
+    // model.md §3.9: a switch-location probe reads one petal's branch from
+    // its loads alone; it must be the token the full evaluation (all
+    // petals, the coupled solve) gives that petal at the same state.
+    let p = perturbed(Contact::Hinge);
+    let modes = vec![
+        mode(Regime::Interaction, Hold::Pinned),
+        mode(Regime::Interaction, Hold::Free),
+        mode(Regime::FreeFlight, Hold::Free),
+        mode(Regime::Interaction, Hold::Free),
+    ];
+    let mut whole = AsymmetricSystem::new(&p, modes.clone()).unwrap();
+    let mut alone = AsymmetricSystem::new(&p, modes).unwrap();
+    let y0 = initial_state(&p, p.asymmetric.as_ref().unwrap()).unwrap();
+    let amplitude = [
+        1e-5, 1e-5, 1e-5, 1.0, 1.0, 1.0, 0.0, 3e-2, 3e-2, 3e-2, 1e-4, 1e-4, 1e-5,
+    ];
+    let mut tokens = std::collections::HashSet::new();
+    for i in 0..40 {
+        let y: Vec<f64> = y0
+            .iter()
+            .enumerate()
+            .map(|(j, v)| v + amplitude[j % 13] * (0.7 * i as f64 + 1.3 * j as f64).sin())
+            .collect();
+        let t = 1e-6 * i as f64;
+        let mut dydt = vec![0.0; y.len()];
+        whole.rhs(t, &y, &mut dydt).unwrap();
+        for k in 0..whole.branch_parts() {
+            let from_whole = whole.branch(t, &y, k).unwrap();
+            assert_eq!(
+                alone.branch(t, &y, k).unwrap(),
+                from_whole,
+                "state {i}, petal {k}"
+            );
+            tokens.insert((k, from_whole));
+        }
+    }
+    // The states reach more than one branch of some petal.
+    assert!(tokens.len() > 4, "{tokens:?}");
+}
