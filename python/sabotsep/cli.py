@@ -668,7 +668,13 @@ def run_summary(result: SimulationResult, case: Case) -> str:
     summary = result.summary
     method = case.run_choices()["method"]
     lines = [f"case {case.meta.name} (preset {case.models.preset}, {method})"]
-    lines.append(f"steps: {summary.get('n_steps', 'unknown')}")
+    steps = f"steps: {summary.get('n_steps', 'unknown')}"
+    if summary.get("n_cut") is not None and summary.get("n_rejected") is not None:
+        steps += (
+            f" ({summary['n_cut']} ended at a load switch, {summary['n_rejected']} rejected;"
+            f" {summary.get('n_fevals')} evaluations)"
+        )
+    lines.append(steps)
     petals = summary.get("petals", {})
     for name, final in summary.get("final", {}).items():
         where = ""
