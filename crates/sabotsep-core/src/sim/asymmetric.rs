@@ -890,7 +890,9 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         // the state that stopped the integration, judged with the modes
         // before the change: once one pin lets go the coupled reactions of
         // the others jump, so a mirror-image petal judged after the change
-        // would stay pinned (model.md §7.6.3).
+        // would stay pinned (model.md §7.6.3). These functions fall through
+        // zero; a release's (t − delay) rises, and the petals whose delay is
+        // also due now are released by `settle` below, not here.
         let mut g = vec![0.0; sys.owners.len()];
         sys.events(t, &y, &mut g);
         let forces: Vec<f64> = sys
@@ -905,7 +907,8 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
             .zip(&g)
             .enumerate()
             .filter(|&(i, (&(j, kj), &gi))| {
-                i == event || (kj == kind && gi <= SIMULTANEOUS * forces[j])
+                i == event
+                    || (kj == kind && kind != Kind::Release && gi <= SIMULTANEOUS * forces[j])
             })
             .map(|(_, (&(j, _), _))| j)
             .collect();
