@@ -157,7 +157,11 @@ fn reproduces_the_symmetric_run(contact: Contact) {
     assert_eq!(sym.n_rejected, 0);
     // Against a massive rod, the free rod's share of the motion, ~1e-6.
     let tol = if contact == Contact::Frictionless {
-        assert_eq!(asym.n_steps, sym.n_steps);
+        // The same steps, but for cuts a rounding error after a step's
+        // start: the four petals' copies of one switch, computed in frames
+        // turned by 90°, can fall 1e-17 s apart (model.md §3.9).
+        let steps = |tr: &Trajectory| tr.steps.iter().filter(|s| s.dt.abs() > 1e-12).count();
+        assert_eq!(steps(&asym), steps(&sym));
         1e-9
     } else {
         2e-5
@@ -431,6 +435,10 @@ fn petal_ends(p: &Problem) -> Vec<(f64, f64)> {
 /// springs restrain no circumferential slip, the pin does (§7.6.3).
 fn sprung_or_pinned(contact: Contact, end: f64) -> ProblemSpec {
     let mut spec = hvp_009("asymmetric", 1e-10, end);
+    // The convergence in 1/k is measured against the integration error:
+    // rkf78's estimate, drawn from 4 of its 13 stages (model.md §3.6), lets
+    // it reach 4e-6 of r here, DOP853's stays below the 1/k terms.
+    spec.solver.method = Some("dop853".into());
     spec.models.contact = Some(contact);
     spec.models.scoop_loading = Some(ScoopLoading::Literal);
     spec.models.reference_pressure = Some(ReferencePressure::Gauge);

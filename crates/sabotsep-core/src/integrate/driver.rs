@@ -98,6 +98,9 @@ struct Run<'a> {
     attempts: usize,
     /// The state past a branch switch a step restarts from.
     y_past: Vec<f64>,
+    /// The size of the step that found the pending switch: the first step
+    /// past it starts from this (model.md §3.9).
+    h_resume: f64,
     events: EventTracker,
     branches: BranchWatch,
     /// Accepted steps need dense output (events, `t_eval` or branches).
@@ -184,6 +187,7 @@ impl<'a> Run<'a> {
             h,
             attempts: 0,
             y_past: vec![0.0; n],
+            h_resume: 0.0,
             events,
             branches,
             interpolates,
@@ -255,6 +259,7 @@ impl<'a> Run<'a> {
             verdict = self.branches.check(sys, &self.ws, step);
             if let Verdict::CutAt(t_cut) = verdict {
                 self.sol.n_cut += 1;
+                self.h_resume = h;
                 self.h = (t_cut - t).abs();
                 return Ok(Tried::Again);
             }
@@ -343,7 +348,12 @@ impl<'a> Run<'a> {
             return Ok(true);
         }
         self.out.reached(&mut self.sol, t_new, &self.ws.y_new);
+        self.h = h_next;
         if let Verdict::TakeAndRestartAt(t_past) = verdict {
+            // The cut step is short by where the switch fell, not by what
+            // the error asked: the next piece starts at the size that
+            // reached the switch (model.md §3.9).
+            self.h = h_next.max(self.h_resume);
             self.ws.dense(t, hs, &self.y, t_past, &mut self.y_past);
             self.t = t_past;
             self.y.copy_from_slice(&self.y_past);
@@ -357,7 +367,6 @@ impl<'a> Run<'a> {
         }
         self.events.advance();
         self.branches.advance();
-        self.h = h_next;
         Ok(false)
     }
 }
