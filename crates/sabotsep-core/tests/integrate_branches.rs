@@ -120,8 +120,8 @@ fn parts_switching_at_their_own_times_are_each_stepped_to() {
         let y = sol.y_last().unwrap();
         let err = (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs());
         println!(
-            "two parts, tol {tol:e}: error {err:.1e}, {} cut, {} branch evaluations",
-            sol.n_cut, sol.n_branch_evals
+            "two parts, tol {tol:e}: error {err:.1e}, {} steps, {} rejected, {} cut, {} branch evaluations",
+            sol.n_steps, sol.n_rejected, sol.n_cut, sol.n_branch_evals
         );
         // One cut per switch: π/2, π, 3π/2.
         assert_eq!(sol.n_cut, 3, "tol {tol:e}");
@@ -133,6 +133,66 @@ fn parts_switching_at_their_own_times_are_each_stepped_to() {
             sol.n_branch_evals <= end_checks + 3 * 45,
             "{} branch evaluations",
             sol.n_branch_evals
+        );
+    }
+}
+
+/// y' = 1 throughout, with a switch named at `at`: the token changes, f
+/// does not (two formulas that agree there), so no step is rejected for it
+/// and every step's error is zero.
+struct NamedAt {
+    at: f64,
+}
+
+impl OdeSystem for NamedAt {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, _y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
+        dydt[0] = 1.0;
+        Ok(())
+    }
+    fn branch(&mut self, t: f64, _y: &[f64], _part: usize) -> Option<u64> {
+        Some(u64::from(t >= self.at))
+    }
+}
+
+#[test]
+fn the_step_past_a_cut_resumes_the_size_that_found_the_switch() {
+    // model.md §3.9: the cut step is short by where the switch fell; the
+    // next starts at the size of the attempt that found the switch, not at
+    // the controller's proposal from the cut step (at most 5 times it,
+    // which made a switch near a step's start a regrowth from ~0).
+    let tab = builtin("dop853").unwrap();
+    let opts = Options {
+        rtol: 1e-8,
+        atol: Atol::Scalar(1e-8),
+        propagate: Propagate::Higher,
+        record_steps: true,
+        ..Options::default()
+    };
+    let t_end = 3.0;
+    // Switches just after a step's start (the cut step 1e-6 of the attempt)
+    // and across it: the steps of a run that meets none before 3.
+    let plain = solve(&mut NamedAt { at: 10.0 }, &tab, (0.0, t_end), &[0.0], &opts).unwrap();
+    let start = plain.step_log.iter().rev().find(|s| s.t < 1.0).unwrap();
+    let fractions = [1e-6, 1e-3, 0.1, 0.5, 0.9];
+    for at in fractions.map(|f| start.t + f * start.dt) {
+        let sol = solve(&mut NamedAt { at }, &tab, (0.0, t_end), &[0.0], &opts).unwrap();
+        assert_eq!((sol.n_cut, sol.n_rejected), (1, 0), "switch at {at}");
+        let steps = &sol.step_log;
+        let cut = steps
+            .iter()
+            .position(|s| (s.t + s.dt - at).abs() < 1e-9)
+            .expect("a step ends at the switch");
+        let (before, after) = (&steps[cut - 1], &steps[cut + 1]);
+        // The attempt that found the switch was 5 times the step before.
+        assert!(
+            after.dt >= (5.0 * before.dt).min(t_end - after.t) * (1.0 - 1e-12),
+            "switch at {at}: step before the cut {:e}, cut {:e}, after {:e}",
+            before.dt,
+            steps[cut].dt,
+            after.dt
         );
     }
 }
