@@ -19,18 +19,19 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version on this machine (docs/performance.md §1.0): revision
-# 24363dd installed in its own environment and run by this script on the
-# idle machine (load average ≈ 1.2), s for 10,000 samples scaled from 1,000.
+# The previous version (docs/performance.md §1.0): revision 24363dd, the
+# last stop that landed, installed in its own environment and run by this
+# script on the machine of the figures in §1.0 (load average ≈ 1), s for
+# 10,000 samples scaled from 1,000.
 PREVIOUS = {
-    "command wall": 205.9,
-    "imports (case, study)": 0.91,
+    "command wall": 135.15,
+    "imports (case, study)": 0.62,
     "case": 0.01,
-    "draws": 0.72,
-    "problem JSON": 0.74,
-    "core batch, 2 threads": 200.7,
-    "statistics": 0.21,
-    "convergence figure": 1.89,
+    "draws": 0.30,
+    "problem JSON": 0.36,
+    "core batch, 2 threads": 131.97,
+    "statistics": 0.12,
+    "convergence figure": 1.07,
 }
 TARGET_S = 20.0
 
