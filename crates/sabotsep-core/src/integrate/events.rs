@@ -259,11 +259,24 @@ pub(crate) fn locate(
         if (tb - ta).abs() <= tol {
             break;
         }
-        let mut tm = (ta * gb - tb * ga) / (gb - ga);
-        // keep the secant point strictly inside; fall back to bisection
-        if !tm.is_finite() || (tm - ta) * (tm - tb) >= 0.0 {
-            tm = 0.5 * (ta + tb);
-        }
+        let secant = (ta * gb - tb * ga) / (gb - ga);
+        // A secant point within the tolerance of an end (or rounded onto
+        // it: one end's g is down to rounding noise) is moved the tolerance
+        // in from that end; bisecting instead would close the bracket one
+        // bit at a time, ~40 evaluations (model.md §3.5). Otherwise the
+        // point stays strictly inside, or the step falls back to bisection.
+        let inward = tol.min(0.5 * (tb - ta).abs()).copysign(tb - ta);
+        let tm = if !secant.is_finite() {
+            0.5 * (ta + tb)
+        } else if (secant - ta).abs() < tol {
+            ta + inward
+        } else if (secant - tb).abs() < tol {
+            tb - inward
+        } else if (secant - ta) * (secant - tb) >= 0.0 {
+            0.5 * (ta + tb)
+        } else {
+            secant
+        };
         let gm = g(tm);
         if gm == 0.0 {
             return tm;
@@ -301,6 +314,30 @@ mod tests {
         );
         let r = locate(|t: f64| t.cos(), 3.0, 1.0, 3f64.cos(), 1f64.cos(), 1e-14);
         assert!((r - std::f64::consts::FRAC_PI_2).abs() < 1e-13);
+    }
+
+    #[test]
+    fn a_root_at_an_end_whose_g_is_rounding_noise_takes_few_evaluations() {
+        // A terminal event's bracket after the real step to the dense
+        // output's root, as in an hvp_009 Monte Carlo sample (a hinge's
+        // reaction, N, over 3.3e-7 s): g(ta) = 1.5 and, at the root tb,
+        // g = -1e-30, so the secant point rounds onto tb. Bisecting from
+        // there took 37 evaluations.
+        let (ta, tb) = (1.070_377_648_456_025_8e-3, 1.070_709_089_125_503_2e-3);
+        let slope = 1.5 / (tb - ta);
+        let mut n = 0;
+        let g = |t: f64| {
+            n += 1;
+            if t >= tb {
+                -1e-30
+            } else {
+                slope * (tb - t)
+            }
+        };
+        let tol = 4.0 * f64::EPSILON * (ta.abs() + 5e-5);
+        let r = locate(g, ta, tb, 1.5, -1e-30, tol);
+        assert!(r == tb, "root {r:e}, expected {tb:e}");
+        assert!(n <= 2, "{n} evaluations");
     }
 
     #[test]
