@@ -568,24 +568,25 @@ fn missing_rod_data_and_wrong_list_lengths_are_refused_by_name() {
 #[test]
 fn each_petal_is_released_at_its_own_delay() {
     // model.md §7.6: a held petal lets go when t reaches its own release
-    // delay. Three distinct delays give three releases at those times (the
-    // first release once let every petal still held go with it).
-    let delays = [0.0, 2e-6, 5e-6, 9e-6];
-    let mut spec = hvp_009("asymmetric", 1e-8, 2e-5);
-    spec.initial.release_delay = Some(delays.to_vec());
-    let tr = run(&spec);
-    for (k, &delay) in delays.iter().enumerate().skip(1) {
-        let name = format!("release:petal{}", k + 1);
-        let at: Vec<f64> = tr
-            .events
-            .iter()
-            .filter(|e| e.name == name)
-            .map(|e| e.t)
-            .collect();
-        assert!(
-            at.len() == 1 && (at[0] - delay).abs() <= 1e-12 * delay,
-            "{name} at {at:?}, its delay {delay:e} s"
-        );
+    // delay: each release at its petal's delay (the first release once let
+    // every petal still held go with it), and two equal delays together.
+    for delays in [[0.0, 2e-6, 5e-6, 9e-6], [0.0, 2e-6, 5e-6, 5e-6]] {
+        let mut spec = hvp_009("asymmetric", 1e-8, 2e-5);
+        spec.initial.release_delay = Some(delays.to_vec());
+        let tr = run(&spec);
+        for (k, &delay) in delays.iter().enumerate().skip(1) {
+            let name = format!("release:petal{}", k + 1);
+            let at: Vec<f64> = tr
+                .events
+                .iter()
+                .filter(|e| e.name == name)
+                .map(|e| e.t)
+                .collect();
+            assert!(
+                at.len() == 1 && (at[0] - delay).abs() <= 1e-12 * delay,
+                "delays {delays:?}: {name} at {at:?}, its delay {delay:e} s"
+            );
+        }
     }
 }
 
