@@ -39,16 +39,21 @@ impl OdeSystem for Switching {
     }
 }
 
-/// (error at the end, steps cut at a switch).
-fn run(jump: bool, named: bool, tol: f64) -> (f64, usize) {
-    // ∫₀⁵ max(0, sin t) dt = 2; ∫₀³ y' dt = 1.3 + 2·1.7.
-    let (t_end, exact) = if jump { (3.0, 4.7) } else { (5.0, 2.0) };
-    let opts = Options {
+/// DOP853's tests here: rtol = atol = `tol`, the higher solution carried.
+fn options(tol: f64) -> Options {
+    Options {
         rtol: tol,
         atol: Atol::Scalar(tol),
         propagate: Propagate::Higher,
         ..Options::default()
-    };
+    }
+}
+
+/// (error at the end, steps cut at a switch).
+fn run(jump: bool, named: bool, tol: f64) -> (f64, usize) {
+    // ∫₀⁵ max(0, sin t) dt = 2; ∫₀³ y' dt = 1.3 + 2·1.7.
+    let (t_end, exact) = if jump { (3.0, 4.7) } else { (5.0, 2.0) };
+    let opts = options(tol);
     let mut sys = Switching { jump, named };
     let tab = builtin("dop853").unwrap();
     let sol = solve(&mut sys, &tab, (0.0, t_end), &[0.0], &opts).unwrap();
@@ -109,12 +114,7 @@ fn parts_switching_at_their_own_times_are_each_stepped_to() {
     // ∫₀⁵ max(0, sin t) dt = 2; ∫₀⁵ max(0, cos t) dt = 1 + (sin 5 + 1).
     let exact = [2.0, 2.0 + 5f64.sin()];
     for tol in [1e-6, 1e-8, 1e-10] {
-        let opts = Options {
-            rtol: tol,
-            atol: Atol::Scalar(tol),
-            propagate: Propagate::Higher,
-            ..Options::default()
-        };
+        let opts = options(tol);
         let tab = builtin("dop853").unwrap();
         let sol = solve(&mut TwoParts, &tab, (0.0, 5.0), &[0.0, 0.0], &opts).unwrap();
         let y = sol.y_last().unwrap();
@@ -165,11 +165,8 @@ fn the_step_past_a_cut_resumes_the_size_that_found_the_switch() {
     // which made a switch near a step's start a regrowth from ~0).
     let tab = builtin("dop853").unwrap();
     let opts = Options {
-        rtol: 1e-8,
-        atol: Atol::Scalar(1e-8),
-        propagate: Propagate::Higher,
         record_steps: true,
-        ..Options::default()
+        ..options(1e-8)
     };
     let t_end = 3.0;
     // Switches just after a step's start (the cut step 1e-6 of the attempt)
