@@ -19,19 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0): revision 24363dd, the
+# The previous version (docs/performance.md §1.0.1): revision 22a632b, the
 # last stop that landed, installed in its own environment and run by this
-# script on the machine of the figures in §1.0 (load average ≈ 1), s for
-# 10,000 samples scaled from 1,000.
+# script on the machine of the figures in §1.0.1 (alternating with this
+# tree), s for 10,000 samples scaled from 1,000. That machine's core batch
+# moved by a third between runs: 89-114 s for this same tree.
 PREVIOUS = {
-    "command wall": 135.15,
-    "imports (case, study)": 0.62,
+    "command wall": 89.12,
+    "imports (case, study)": 0.78,
     "case": 0.01,
-    "draws": 0.30,
-    "problem JSON": 0.36,
-    "core batch, 2 threads": 131.97,
-    "statistics": 0.12,
-    "convergence figure": 1.07,
+    "draws": 0.34,
+    "problem JSON": 0.39,
+    "core batch, 2 threads": 83.57,
+    "statistics": 0.23,
+    "convergence figure": 1.96,
 }
 TARGET_S = 20.0
 

@@ -69,7 +69,7 @@ fn bench(c: &mut Criterion) {
     );
     let s = pitched_state(&p);
     c.bench_function("loads: interaction + Newtonian", |b| {
-        b.iter(|| black_box(petal::loads(&p, black_box(&s))))
+        b.iter(|| black_box(petal::loads(&p, black_box(&s), None)))
     });
     for (name, regime, on_rod) in [
         ("stage: on the rod, interaction", Regime::Interaction, true),

@@ -193,3 +193,89 @@ fn the_step_past_a_cut_resumes_the_size_that_found_the_switch() {
         );
     }
 }
+
+/// y′ = max(0, sin ωt), its kinks at multiples of π/ω named, and with
+/// `held` each step's stages kept on the piece of its start: sin ωt
+/// continued below zero, or 0 continued above it (model.md §3.9).
+struct Lobes {
+    omega: f64,
+    held: bool,
+    hold: Option<u64>,
+    /// The earliest evaluation off the held piece since the solver asked.
+    left: Option<f64>,
+}
+
+impl Lobes {
+    fn piece(&self, t: f64) -> u64 {
+        u64::from((self.omega * t).sin() < 0.0)
+    }
+}
+
+impl OdeSystem for Lobes {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, t: f64, _y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
+        let piece = self.hold.unwrap_or_else(|| self.piece(t));
+        if piece != self.piece(t) && self.left.is_none_or(|l| t < l) {
+            self.left = Some(t);
+        }
+        dydt[0] = if piece == 0 {
+            (self.omega * t).sin()
+        } else {
+            0.0
+        };
+        Ok(())
+    }
+    fn branch(&mut self, t: f64, _y: &[f64], _part: usize) -> Option<u64> {
+        Some(self.piece(t))
+    }
+    fn hold_branches(&mut self, tokens: Option<&[u64]>) {
+        self.hold = tokens.filter(|_| self.held).map(|t| t[0]);
+    }
+    fn holds_across(&self, _part: usize, _from: u64, _to: u64) -> bool {
+        self.held
+    }
+    fn left_held_branch(&mut self) -> Option<f64> {
+        self.left.take()
+    }
+}
+
+#[test]
+fn a_held_kink_ends_the_step_on_its_dense_output_and_keeps_the_accuracy() {
+    // Eight positive lobes of sin 5t on [0, 10], each ∫ = 2/5.
+    let exact = 3.2;
+    let tab = builtin("dop853").unwrap();
+    for tol in [1e-6, 1e-8, 1e-10] {
+        let run = |held: bool| {
+            let mut sys = Lobes {
+                omega: 5.0,
+                held,
+                hold: None,
+                left: None,
+            };
+            let sol = solve(&mut sys, &tab, (0.0, 10.0), &[0.0], &options(tol)).unwrap();
+            assert!(
+                sys.hold.is_none(),
+                "the solver lets go of the branches at its end"
+            );
+            (
+                (sol.y_last().unwrap()[0] - exact).abs(),
+                sol.n_fevals,
+                sol.n_cut,
+                sol.n_rejected,
+            )
+        };
+        let (held, held_evals, held_cuts, held_rejected) = run(true);
+        let (cut, cut_evals, cuts, rejected) = run(false);
+        println!(
+            "tol {tol:e}: held {held:.1e} ({held_evals} evaluations, {held_cuts} at a switch, \
+             {held_rejected} rejected); taken again {cut:.1e} ({cut_evals}, {cuts}, {rejected})"
+        );
+        // Every switch of the 15 in (0, 10) ends a step either way.
+        assert!(held_cuts >= 15 && cuts >= 15, "{held_cuts} {cuts}");
+        assert!(held <= 10.0 * tol, "tol {tol:e}: held error {held:e}");
+        // Holding takes no step twice and does not reject a step for its kink.
+        assert!(held_evals < cut_evals, "{held_evals} >= {cut_evals}");
+    }
+}

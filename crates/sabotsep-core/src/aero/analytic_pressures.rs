@@ -9,7 +9,7 @@
 
 use nalgebra::Vector3;
 
-use super::branch::LoadBranch;
+use super::branch::{HeldPieces, LoadBranch};
 use super::flow::FlowState;
 use super::interaction::{
     side_face_load, InteractionLoad, InteractionModel, InteractionPose, InteractionSurfaces,
@@ -87,7 +87,7 @@ impl AnalyticPressures {
         Ok(AnalyticLoads {
             scoop: scoop_load,
             underside,
-            side_faces: side_face_load(&uniform, self.p_ref, 1.0, surfaces),
+            side_faces: side_face_load(&uniform, self.p_ref, 1.0, surfaces, None),
         })
     }
 }
@@ -119,8 +119,20 @@ impl InteractionVariant {
         flow: &FlowState,
         pose: &InteractionPose,
     ) -> Result<InteractionLoad, AeroError> {
+        self.load_held(surfaces, flow, pose, None)
+    }
+
+    /// `load` with the paper model's pieces `held` kept (model.md §3.9);
+    /// the analytical pressures have none.
+    pub fn load_held(
+        &self,
+        surfaces: &InteractionSurfaces,
+        flow: &FlowState,
+        pose: &InteractionPose,
+        held: Option<&HeldPieces>,
+    ) -> Result<InteractionLoad, AeroError> {
         let Some(a) = &self.analytic else {
-            return self.paper.load(surfaces, flow, pose);
+            return self.paper.load(surfaces, flow, pose, held);
         };
         let loads = a.loads(surfaces)?;
         Ok(InteractionLoad {

@@ -6,7 +6,7 @@
 
 use super::interaction::{InteractionSurfaces, ScoopFlow};
 use super::leeward::LeewardPiece;
-use super::underside::{UndersidePressure, UndersideRegime};
+use super::underside::{pulse_piece, UndersidePressure, UndersideRegime};
 
 /// The switches of the interaction load (model.md §3.9, one line each).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,6 +29,68 @@ pub struct LoadBranch {
     /// Absolute reference pressure: the outer surface's level formula
     /// (unpitched, expanding, floored at the base level); `None` for gauge.
     pub leeward: Option<LeewardPiece>,
+}
+
+/// Bits of a token whose change a held evaluation does not continue: the
+/// scoop's flow (a jump of its pressure when the shock detaches), the outer
+/// segment's sign (an oblique shock has no continuation to δ < 0), the
+/// channel's regime, and the gaps at their floor (the channel's formulas
+/// have no continuation to a gap below it, which soon is negative).
+const UNHELD_BITS: u64 = 0b11_1111;
+const PULSE_SHIFT: u32 = 8;
+
+/// The pieces a held evaluation keeps (model.md §3.9), read back from the
+/// token of the step's start: the outer surface's level formula and the
+/// pulse's piece at each of its stations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HeldPieces {
+    pub leeward: Option<LeewardPiece>,
+    /// The pulse's pieces as `LoadBranch::pulse_pieces` (`None`: no pulse).
+    pub pulse_pieces: Option<u64>,
+}
+
+impl HeldPieces {
+    pub fn of_token(token: u64) -> Self {
+        let leeward = match (token >> 6) & 3 {
+            1 => Some(LeewardPiece::Unpitched),
+            2 => Some(LeewardPiece::Expanding),
+            3 => Some(LeewardPiece::AtBase),
+            _ => None,
+        };
+        let pulse = token >> PULSE_SHIFT;
+        Self {
+            leeward,
+            pulse_pieces: (pulse != 0).then(|| pulse - 1),
+        }
+    }
+
+    /// The held piece of the pulse at station `index` of `count` (the
+    /// order of `pulse_pieces`: s = 0, s = L, then the side faces').
+    pub fn pulse_piece(&self, index: usize, count: usize) -> Option<u64> {
+        self.pulse_pieces
+            .map(|p| (p >> (2 * (count - 1 - index))) & 3)
+    }
+}
+
+/// Whether a held evaluation continues the interaction load smoothly from
+/// branch `from` across the switch to `to` (model.md §3.9): the kinks of
+/// the leeward level and of the pulse's pieces are continued; a change of
+/// any other piece (`UNHELD_BITS`) or of the pulse's presence is not (the
+/// step is taken again up to it), nor is a state the loads refused
+/// (`u64::MAX`).
+pub fn holds_across(from: u64, to: u64) -> bool {
+    let pulsed = |token: u64| token >> PULSE_SHIFT != 0;
+    from != u64::MAX
+        && to != u64::MAX
+        && (from ^ to) & UNHELD_BITS == 0
+        && pulsed(from) == pulsed(to)
+}
+
+/// Whether a state on branch `actual` is off the pieces a held evaluation
+/// keeps from branch `held` (model.md §3.9): the pulse's and the leeward
+/// level's. The other pieces follow the state in every evaluation anyway.
+pub fn leaves_held(held: u64, actual: u64) -> bool {
+    (held ^ actual) & !UNHELD_BITS != 0
 }
 
 impl LoadBranch {
@@ -56,7 +118,7 @@ impl LoadBranch {
             | u64::from(self.corner_closed) << 4
             | u64::from(self.aft_closed) << 5
             | leeward << 6
-            | pulse << 8
+            | pulse << PULSE_SHIFT
     }
 }
 
@@ -68,8 +130,8 @@ pub fn pulse_pieces(p: &UndersidePressure, surfaces: &InteractionSurfaces) -> Op
     let UndersidePressure::Triangular { start, end, .. } = *p else {
         return None;
     };
-    let mid = 0.5 * (start + end);
-    let piece = |s: f64| u64::from(s > start) + u64::from(s > mid) + u64::from(s > end);
+    let piece = |s: f64| pulse_piece(start, end, s);
+    // `surfaces.pulse_stations()` of them, in this order.
     let stations = [0.0, surfaces.underside_length]
         .into_iter()
         .chain(surfaces.side_faces.iter().map(|f| f.station));

@@ -9,7 +9,7 @@
 
 use nalgebra::Vector3;
 
-use super::branch::{pulse_pieces, LoadBranch};
+use super::branch::{pulse_pieces, HeldPieces, LoadBranch};
 use super::flow::FlowState;
 use super::leeward::LeewardFaces;
 pub use super::pitch::Pitch;
@@ -226,6 +226,12 @@ pub struct InteractionSurfaces {
 }
 
 impl InteractionSurfaces {
+    /// The stations the pulse's pieces are read at (model.md §3.9): the
+    /// band's two ends and each side face's.
+    pub fn pulse_stations(&self) -> usize {
+        2 + self.side_faces.len()
+    }
+
     pub fn new(
         scoop: &[ConicalStrip],
         underside_length: f64,
@@ -284,12 +290,16 @@ impl PreparedSideFace {
 }
 
 impl InteractionModel {
-    /// Gauge-pressure load of the interaction region about O (model.md §6.4).
+    /// Gauge-pressure load of the interaction region about O (model.md
+    /// §6.4), with the pieces `held` keeps in place of those the pose is on
+    /// (§3.9: each held piece's formula continued past its switch; `None`:
+    /// the pose's own). The branch returned is the one the pose is on.
     pub fn load(
         &self,
         surfaces: &InteractionSurfaces,
         flow: &FlowState,
         pose: &InteractionPose,
+        held: Option<&HeldPieces>,
     ) -> Result<InteractionLoad, AeroError> {
         let scoop = &surfaces.scoop;
         let sp = match self.scoop_loading {
@@ -309,24 +319,29 @@ impl InteractionModel {
         };
         let (corner_stagnation, corner) =
             scoop_state.unwrap_or((sp.corner_stagnation, self.corner));
+        // A closed channel: the gaps at their floor.
+        let corner_gap = pose.corner_gap.max(MIN_GAP);
+        let aft_gap = pose.aft_gap.max(MIN_GAP);
         let inputs = UndersideInputs {
             freestream_mach: flow.mach,
             gamma: flow.free.gamma,
             scoop_stagnation_pressure: corner_stagnation,
             theta_f_inner: theta_f,
-            corner_height: pose.corner_gap.max(MIN_GAP),
+            corner_height: corner_gap,
             pitch: pose.pitch,
             length: surfaces.underside_length,
-            inlet_gap: pose.corner_gap.max(MIN_GAP),
-            exit_gap: pose.aft_gap.max(MIN_GAP),
+            inlet_gap: corner_gap,
+            exit_gap: aft_gap,
         };
         let under = self.underside.solve_with(&inputs, Some(&corner))?;
         let p_inf = flow.free.pressure;
-        let underside = underside_load(&under.pressure, p_inf, self.underside_factor, surfaces);
+        let factor = self.underside_factor;
+        let underside = underside_load(&under.pressure, p_inf, factor, surfaces, held);
         load += underside;
-        load += side_face_load(&under.pressure, p_inf, self.underside_factor, surfaces);
+        load += side_face_load(&under.pressure, p_inf, factor, surfaces, held);
         let leeward = if self.reference_pressure == ReferencePressure::Absolute {
-            let (extra, piece) = surfaces.leeward.load(flow, &pose.pitch)?;
+            let held_piece = held.and_then(|h| h.leeward);
+            let (extra, piece) = surfaces.leeward.load(flow, &pose.pitch, held_piece)?;
             load += extra;
             Some(piece)
         } else {
@@ -400,15 +415,20 @@ pub fn cavity_pressures(count: usize, flow: &FlowState) -> Result<ScoopPressures
 /// Load of the underside pressure p(s), s = −z aft of the corner, on the
 /// band r = R1, normal −ρ̂ (model.md §6.4.2):
 /// F_y = 2 R1 sin φo ∫(p − p∞) ds, M_x = 2 R1 sin φo ∫(p − p∞) s ds.
+/// `held`: the pulse's pieces at the band's ends kept (model.md §3.9).
 pub fn underside_load(
     p: &UndersidePressure,
     p_inf: f64,
     factor: f64,
     surfaces: &InteractionSurfaces,
+    held: Option<&HeldPieces>,
 ) -> Load {
     let length = surfaces.underside_length;
     let k = surfaces.band_width * factor;
-    let (integral, first_moment) = p.moments(0.0, length);
+    let stations = surfaces.pulse_stations();
+    let pieces =
+        held.and_then(|h| Some((h.pulse_piece(0, stations)?, h.pulse_piece(1, stations)?)));
+    let (integral, first_moment) = p.moments_on(0.0, length, pieces);
     let force = integral - p_inf * length;
     let moment = first_moment - p_inf * 0.5 * length * length;
     Load {
@@ -438,10 +458,13 @@ pub fn side_face_load(
     p_inf: f64,
     factor: f64,
     surfaces: &InteractionSurfaces,
+    held: Option<&HeldPieces>,
 ) -> Load {
     let mut load = Load::ZERO;
-    for face in &surfaces.side_faces {
-        let gauge = factor * (p.pressure_at(face.station) - p_inf);
+    let stations = surfaces.pulse_stations();
+    for (i, face) in surfaces.side_faces.iter().enumerate() {
+        let piece = held.and_then(|h| h.pulse_piece(2 + i, stations));
+        let gauge = factor * (p.pressure_on(face.station, piece) - p_inf);
         load.force += gauge * face.unit.force;
         load.moment += gauge * face.unit.moment;
     }

@@ -58,9 +58,16 @@ impl LeewardFaces {
     /// What the absolute reading adds to the gauge load:
     /// (p_outer − p∞) U_outer + (p_base − p∞) U_base (model.md §6.4.4),
     /// and the piece of the outer level's formula it used (model.md §3.9).
-    pub fn load(&self, flow: &FlowState, pitch: &Pitch) -> Result<(Load, LeewardPiece), AeroError> {
+    /// `held`: the outer level's formula kept in place of the one the pitch
+    /// is on (model.md §3.9).
+    pub fn load(
+        &self,
+        flow: &FlowState,
+        pitch: &Pitch,
+        held: Option<LeewardPiece>,
+    ) -> Result<(Load, LeewardPiece), AeroError> {
         let p_inf = flow.free.pressure;
-        let levels = leeward_levels(flow, pitch)?;
+        let levels = leeward_levels_on(flow, pitch, held)?;
         let (g_outer, g_base) = (levels.outer - p_inf, levels.base - p_inf);
         let load = Load {
             force: g_outer * self.outer.force + g_base * self.base.force,
@@ -100,25 +107,49 @@ pub fn base_pressure(flow: &FlowState) -> f64 {
 /// base level; for α ≤ 0 it stays at p∞ (unpitched: parallel to the flow,
 /// Newtonian shadow). The base is at the base level (model.md §6.4.4).
 pub fn leeward_levels(flow: &FlowState, pitch: &Pitch) -> Result<LeewardLevels, AeroError> {
+    leeward_levels_on(flow, pitch, None)
+}
+
+/// `leeward_levels` by the formula of piece `held` (`None`: the piece the
+/// pitch is on), continued past its switch (model.md §3.9): p∞, the
+/// Prandtl–Meyer level (a compression for α < 0, below the base level past
+/// the floor), or the base level. The piece returned is the one the pitch is on.
+pub fn leeward_levels_on(
+    flow: &FlowState,
+    pitch: &Pitch,
+    held: Option<LeewardPiece>,
+) -> Result<LeewardLevels, AeroError> {
     let p_inf = flow.free.pressure;
     let g = flow.free.gamma;
     let base = base_pressure(flow);
-    let (outer, piece) = if pitch.sin > 0.0 {
-        let nu = flow.prandtl_meyer + pitch.sin.atan2(pitch.cos);
-        if nu >= flow.prandtl_meyer_max {
-            (base, LeewardPiece::AtBase)
-        } else {
-            let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
-            let ratio = flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?;
-            let expanded = p_inf * ratio;
-            if expanded > base {
-                (expanded, LeewardPiece::Expanding)
-            } else {
-                (base, LeewardPiece::AtBase)
-            }
-        }
-    } else {
-        (p_inf, LeewardPiece::Unpitched)
+    let nu = flow.prandtl_meyer + pitch.sin.atan2(pitch.cos);
+    let expanded = || -> Result<f64, AeroError> {
+        let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
+        Ok(p_inf * flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?)
     };
-    Ok(LeewardLevels { outer, base, piece })
+    let (actual, level) = if pitch.sin <= 0.0 {
+        (LeewardPiece::Unpitched, None)
+    } else if nu >= flow.prandtl_meyer_max {
+        (LeewardPiece::AtBase, None)
+    } else {
+        let p = expanded()?;
+        if p > base {
+            (LeewardPiece::Expanding, Some(p))
+        } else {
+            (LeewardPiece::AtBase, Some(p))
+        }
+    };
+    let outer = match held.unwrap_or(actual) {
+        LeewardPiece::Unpitched => p_inf,
+        LeewardPiece::AtBase => base,
+        LeewardPiece::Expanding => match level {
+            Some(p) => p,
+            None => expanded()?,
+        },
+    };
+    Ok(LeewardLevels {
+        outer,
+        base,
+        piece: actual,
+    })
 }

@@ -272,6 +272,12 @@ pub enum UndersidePressure {
 impl UndersidePressure {
     /// p(s), Pa.
     pub fn pressure_at(&self, s: f64) -> f64 {
+        self.pressure_on(s, None)
+    }
+
+    /// p(s) on the pulse's piece `piece` (`None`: the piece s is on), Pa:
+    /// a held piece's formula continued past its ends (model.md §3.9).
+    pub fn pressure_on(&self, s: f64, piece: Option<u64>) -> f64 {
         match *self {
             UndersidePressure::Uniform { pressure } => pressure,
             UndersidePressure::Triangular {
@@ -280,12 +286,8 @@ impl UndersidePressure {
                 start,
                 end,
             } => {
-                let mid = 0.5 * (start + end);
-                let half = 0.5 * (end - start);
-                if half <= 0.0 {
-                    return base;
-                }
-                base + (peak - base) * unit_triangle(s, mid, half)
+                let piece = piece.unwrap_or_else(|| pulse_piece(start, end, s));
+                base + (peak - base) * unit_triangle_on(s, start, end, piece)
             }
         }
     }
@@ -309,6 +311,13 @@ impl UndersidePressure {
             let (a, b) = self.moments(s1, s0);
             return (-a, -b);
         }
+        self.moments_on(s0, s1, None)
+    }
+
+    /// `moments` over s0 ≤ s1 with the pulse's pieces at s0 and s1 given
+    /// (`None`: the pieces they are on): the held pieces' formulas
+    /// continued past their ends (model.md §3.9).
+    pub fn moments_on(&self, s0: f64, s1: f64, pieces: Option<(u64, u64)>) -> (f64, f64) {
         let (w0, w1) = (s1 - s0, 0.5 * (s1 * s1 - s0 * s0));
         match *self {
             UndersidePressure::Uniform { pressure } => (pressure * w0, pressure * w1),
@@ -318,7 +327,9 @@ impl UndersidePressure {
                 start,
                 end,
             } => {
-                let (a, b) = unit_triangle_moments(start, end, s0, s1);
+                let pieces = pieces
+                    .unwrap_or_else(|| (pulse_piece(start, end, s0), pulse_piece(start, end, s1)));
+                let (a, b) = unit_triangle_moments(start, end, s0, s1, pieces);
                 let height = peak - base;
                 (base * w0 + height * a, base * w1 + height * b)
             }
@@ -326,34 +337,61 @@ impl UndersidePressure {
     }
 }
 
-/// The unit triangle τ centred on `mid`: 1 there, falling linearly to 0 at
-/// distance `half` either side, 0 beyond.
-fn unit_triangle(s: f64, mid: f64, half: f64) -> f64 {
-    (1.0 - (s - mid).abs() / half).max(0.0)
+/// The triangle's piece at s: 0 before its start, 1 rising, 2 falling, 3
+/// past its end (model.md §3.9).
+pub fn pulse_piece(start: f64, end: f64, s: f64) -> u64 {
+    let mid = 0.5 * (start + end);
+    u64::from(s > start) + u64::from(s > mid) + u64::from(s > end)
+}
+
+/// The unit triangle on [start, end] (1 at the midpoint, 0 at the ends and
+/// beyond) at s, by the formula of piece `piece`: 0 off the pulse, the
+/// rising or the falling line on it.
+fn unit_triangle_on(s: f64, start: f64, end: f64, piece: u64) -> f64 {
+    let half = 0.5 * (end - start);
+    match piece {
+        1 if half > 0.0 => (s - start) / half,
+        2 if half > 0.0 => (end - s) / half,
+        _ => 0.0,
+    }
 }
 
 /// (∫ τ ds, ∫ τ s ds) over [s0, s1] (s0 ≤ s1) of the unit triangle τ on
-/// [start, end], 1 at the midpoint and 0 at the ends: the whole triangle's
-/// area and first moment when it lies inside, else the trapezoid rule on
-/// each of its linear halves clipped to the interval (exact for a linear
-/// integrand).
-fn unit_triangle_moments(start: f64, end: f64, s0: f64, s1: f64) -> (f64, f64) {
-    let mid = 0.5 * (start + end);
-    if start >= s0 && end <= s1 {
-        let area = 0.5 * (end - start);
-        return (area, area * mid);
-    }
-    let half = mid - start;
-    let tau = |s: f64| unit_triangle(s, mid, half);
+/// [start, end], s0 on piece `pieces.0` and s1 on `pieces.1`: each piece's
+/// line integrated between its breakpoints, clipped to the interval
+/// (trapezoid rule, exact for a linear integrand). On the pieces the ends
+/// are on this is the triangle's clipped area and moment; on held pieces it
+/// continues their lines past the breakpoints they have crossed.
+fn unit_triangle_moments(
+    start: f64,
+    end: f64,
+    s0: f64,
+    s1: f64,
+    (p0, p1): (u64, u64),
+) -> (f64, f64) {
+    let breaks = [start, 0.5 * (start + end), end];
     let (mut a, mut b) = (0.0, 0.0);
-    for (lo, hi) in [(start, mid), (mid, end)] {
-        let (x0, x1) = (lo.max(s0), hi.min(s1));
-        if x1 > x0 {
-            let (e0, e1) = (tau(x0), tau(x1));
-            let w = x1 - x0;
-            a += 0.5 * w * (e0 + e1);
-            b += w / 6.0 * (e0 * (2.0 * x0 + x1) + e1 * (x0 + 2.0 * x1));
+    for piece in p0..=p1 {
+        if piece == 0 || piece == 3 {
+            continue;
         }
+        let x0 = if piece == p0 {
+            s0
+        } else {
+            breaks[piece as usize - 1]
+        };
+        let x1 = if piece == p1 {
+            s1
+        } else {
+            breaks[piece as usize]
+        };
+        let (e0, e1) = (
+            unit_triangle_on(x0, start, end, piece),
+            unit_triangle_on(x1, start, end, piece),
+        );
+        let w = x1 - x0;
+        a += 0.5 * w * (e0 + e1);
+        b += w / 6.0 * (e0 * (2.0 * x0 + x1) + e1 * (x0 + 2.0 * x1));
     }
     (a, b)
 }

@@ -31,6 +31,11 @@ pub(crate) enum Verdict {
     /// with f evaluated afresh (a jump of f must not reach the next step
     /// through its first stage).
     TakeAndRestartAt(f64),
+    /// Its stages held the start's branches across the switch, so its dense
+    /// output is the solution up to it: take it as far as `end`, the last
+    /// time located on the old branch, and start the next step at `restart`
+    /// (as `TakeAndRestartAt`).
+    TruncateAt { end: f64, restart: f64 },
 }
 
 pub(crate) struct BranchWatch {
@@ -104,7 +109,13 @@ impl BranchWatch {
         if !self.active() {
             return Verdict::Take;
         }
-        let Step { t, t_new, hs, y } = step;
+        let Step {
+            t,
+            t_new,
+            hs,
+            y,
+            y_end,
+        } = step;
         let tol = LOCATE_FRACTION * hs.abs() + 16.0 * f64::EPSILON * t.abs();
         if let Some((before, after)) = self.cut.take() {
             if (t_new - before).abs() <= tol {
@@ -114,7 +125,7 @@ impl BranchWatch {
         }
         self.changed.clear();
         for part in 0..self.at_start.len() {
-            self.at_end[part] = self.probe(sys, t_new, &ws.y_new, part);
+            self.at_end[part] = self.probe(sys, t_new, y_end, part);
             if self.at_end[part] != self.at_start[part] {
                 self.changed.push(part);
             }
@@ -152,15 +163,42 @@ impl BranchWatch {
         }
         self.changed = changed;
         self.y_dense = y_dense;
-        if (before - t).abs() <= tol || (t_new - after).abs() <= tol {
+        if (t_new - after).abs() <= tol {
             return Verdict::Take;
+        }
+        // A switch at the step's start ends the step there, to start again
+        // past it: a part held across it kept the old branch in every stage.
+        // Past the start, the parts past the switch at `after`: did the
+        // step's stages hold them on their start's branches across it? Then
+        // the dense output is the solution up to the switch, if it is the
+        // method's continuous extension (the cubic Hermite's O(h⁴) is not
+        // accurate enough to end a step on: the step is cut and taken again).
+        let truncate = (before - t).abs() <= tol
+            || ws.dense_is_extended(t, hs)
+                && (0..self.past.len())
+                    .filter(|&k| self.past[k] != self.at_start[k])
+                    .all(|k| sys.holds_across(k, self.at_start[k], self.past[k]));
+        if truncate {
+            self.at_end.clone_from(&self.past);
+            return Verdict::TruncateAt {
+                end: before,
+                restart: after,
+            };
         }
         self.cut = Some((before, after));
         Verdict::CutAt(before)
     }
 
-    /// The checked step is taken: its end's branch is the next step's start.
-    pub(crate) fn advance(&mut self) {
+    /// The checked step is taken: its end's branch is the next step's
+    /// start. Returns whether that branch differs from this step's start.
+    pub(crate) fn advance(&mut self) -> bool {
+        let changed = self.at_start != self.at_end;
         self.at_start.clone_from(&self.at_end);
+        changed
+    }
+
+    /// The branches of the current step's start.
+    pub(crate) fn at_start(&self) -> &[u64] {
+        &self.at_start
     }
 }

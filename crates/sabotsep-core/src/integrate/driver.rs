@@ -46,6 +46,7 @@ pub fn solve<S: OdeSystem>(
 ) -> Result<Solution, Box<SolveFailure>> {
     let fail = |error: SolveError, partial: Solution| Box::new(SolveFailure { error, partial });
     let mut run = Run::start(sys, tab, t_span, y0, opts)?;
+    let mut outcome = Ok(());
     while run.remains() {
         let stopped = match run.attempt(sys) {
             Ok(Tried::Again) => Ok(false),
@@ -55,10 +56,18 @@ pub fn solve<S: OdeSystem>(
         match stopped {
             Ok(false) => {}
             Ok(true) => break,
-            Err(error) => return Err(fail(error, run.finish())),
+            Err(error) => {
+                outcome = Err(error);
+                break;
+            }
         }
     }
-    Ok(run.finish())
+    // What the caller evaluates next (outputs, events) follows the state.
+    sys.hold_branches(None);
+    match outcome {
+        Ok(()) => Ok(run.finish()),
+        Err(error) => Err(fail(error, run.finish())),
+    }
 }
 
 /// How a step attempt ended.
@@ -98,6 +107,8 @@ struct Run<'a> {
     attempts: usize,
     /// The state past a branch switch a step restarts from.
     y_past: Vec<f64>,
+    /// A truncated step's state at its end (model.md §3.9).
+    y_end: Vec<f64>,
     /// The size of the step that found the pending switch: the first step
     /// past it starts from this (model.md §3.9).
     h_resume: f64,
@@ -140,6 +151,9 @@ impl<'a> Run<'a> {
         let mut ws = Workspace::for_tableau(tab, n, opts.propagate == Propagate::Higher);
         let mut events = EventTracker::new(sys);
         let branches = BranchWatch::start(sys, t0, y0);
+        if branches.active() {
+            sys.hold_branches(Some(branches.at_start()));
+        }
         let interpolates =
             !sys.event_specs().is_empty() || opts.t_eval.is_some() || branches.active();
         let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
@@ -187,6 +201,7 @@ impl<'a> Run<'a> {
             h,
             attempts: 0,
             y_past: vec![0.0; n],
+            y_end: vec![0.0; n],
             h_resume: 0.0,
             events,
             branches,
@@ -234,6 +249,8 @@ impl<'a> Run<'a> {
             fsal_reuse: self.fsal_reuse,
             opts,
         };
+        // Only this step's stages may report leaving a held branch.
+        sys.left_held_branch();
         let tried = attempt.run(sys, &mut self.ws, t, hs, t_new, &self.y, &mut self.sol);
         let (err, worst) = match tried {
             Ok(r) => r,
@@ -255,20 +272,48 @@ impl<'a> Run<'a> {
                 t_new,
                 hs,
                 y: &self.y,
+                y_end: &self.ws.y_new,
             };
             verdict = self.branches.check(sys, &self.ws, step);
-            if let Verdict::CutAt(t_cut) = verdict {
-                self.sol.n_cut += 1;
-                self.h_resume = h;
-                self.h = (t_cut - t).abs();
-                return Ok(Tried::Again);
+            // A stage that left its held branch before the switch located
+            // between the step's ends (or with none located) saw a switch the
+            // ends cannot: the step is taken again, ending at that stage.
+            let located = match verdict {
+                Verdict::TruncateAt { end, .. } => Some(end),
+                Verdict::Take => Some(t_new),
+                Verdict::CutAt(_) | Verdict::TakeAndRestartAt(_) => None,
+            };
+            if let (Some(end), Some(left)) = (located, sys.left_held_branch()) {
+                if (end - left) * self.dir > 0.0 && (left - t) * self.dir > 0.0 {
+                    self.sol.n_rejected += 1;
+                    self.h = (left - t).abs();
+                    return Ok(Tried::Again);
+                }
+            }
+            match verdict {
+                Verdict::CutAt(t_cut) => {
+                    self.sol.n_cut += 1;
+                    self.h_resume = h;
+                    self.h = (t_cut - t).abs();
+                    return Ok(Tried::Again);
+                }
+                Verdict::TruncateAt { end, .. } => {
+                    // The step's end moves to the switch, on its dense output.
+                    self.sol.n_cut += 1;
+                    self.ws.dense(t, hs, &self.y, end, &mut self.y_end);
+                }
+                Verdict::Take | Verdict::TakeAndRestartAt(_) => {}
             }
         }
+        let (t_new, dt) = match verdict {
+            Verdict::TruncateAt { end, .. } => (end, end - t),
+            _ => (t_new, hs),
+        };
         let (accepted, h_next) = self.ctl.decide(h, err);
         if opts.record_steps {
             self.sol.step_log.push(StepRecord {
                 t,
-                dt: hs,
+                dt,
                 err_norm: err,
                 accepted,
             });
@@ -328,11 +373,17 @@ impl<'a> Run<'a> {
         if self.interpolates && !self.branches.active() {
             self.extend_dense(sys, hs)?;
         }
+        let truncated = matches!(verdict, Verdict::TruncateAt { .. });
         let step = Step {
             t,
             t_new,
             hs,
             y: &self.y,
+            y_end: if truncated {
+                &self.y_end
+            } else {
+                &self.ws.y_new
+            },
         };
         let stop = self.events.scan(sys, &self.ws, step, &mut self.sol.events);
         let t_out_end = stop.map_or(t_new, |(_, ts)| ts);
@@ -341,19 +392,40 @@ impl<'a> Run<'a> {
         if let Some((i, t_dense)) = stop {
             let bracket = self.events.bracket(i);
             let (tab, w, e) = (self.tab, &self.w, &self.e);
+            // The refinement takes real steps from the start; not the end.
+            let step = Step {
+                t,
+                t_new,
+                hs,
+                y: &self.y,
+                y_end: &[],
+            };
             let refined = refine_terminal(sys, tab, step, w, e, &mut self.ws, i, bracket, t_dense);
             let (t_ev, evals) = refined.map_err(|(t, source)| SolveError::Rhs { t, source })?;
             self.sol.n_fevals += evals;
             stop_at_terminal(&mut self.sol, &self.out, i, t_ev, &self.ws.y_new);
             return Ok(true);
         }
-        self.out.reached(&mut self.sol, t_new, &self.ws.y_new);
+        self.out.reached(&mut self.sol, t_new, step.y_end);
         self.h = h_next;
-        if let Verdict::TakeAndRestartAt(t_past) = verdict {
-            // The cut step is short by where the switch fell, not by what
-            // the error asked: the next piece starts at the size that
-            // reached the switch (model.md §3.9).
-            self.h = h_next.max(self.h_resume);
+        self.events.advance();
+        // The next step's stages hold its start's branches, f there too.
+        if self.branches.advance() {
+            sys.hold_branches(Some(self.branches.at_start()));
+        }
+        let restart = match verdict {
+            Verdict::TakeAndRestartAt(t_past) => {
+                // The cut step is short by where the switch fell, not by
+                // what the error asked: the next piece starts at the size
+                // that reached the switch (model.md §3.9).
+                self.h = h_next.max(self.h_resume);
+                Some(t_past)
+            }
+            // The truncated step's own size passed on the old piece.
+            Verdict::TruncateAt { restart, .. } => Some(restart),
+            Verdict::Take | Verdict::CutAt(_) => None,
+        };
+        if let Some(t_past) = restart {
             self.ws.dense(t, hs, &self.y, t_past, &mut self.y_past);
             self.t = t_past;
             self.y.copy_from_slice(&self.y_past);
@@ -365,8 +437,6 @@ impl<'a> Run<'a> {
             self.y.copy_from_slice(&self.ws.y_new);
             self.ws.k[..n].copy_from_slice(&self.ws.f_new);
         }
-        self.events.advance();
-        self.branches.advance();
         Ok(false)
     }
 }

@@ -26,14 +26,17 @@ pub(crate) struct EventTracker {
     y_dense: Vec<f64>,
 }
 
-/// One accepted step from (t, y) to t_new of signed size hs; its end values
-/// are in the workspace.
+/// One accepted step from (t, y) to t_new of signed size hs; its stages and
+/// dense output are in the workspace, its state at t_new is `y_end` (the
+/// workspace's end values, or the dense output's where a step is truncated
+/// at a switch, model.md §3.9).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Step<'a> {
     pub(crate) t: f64,
     pub(crate) t_new: f64,
     pub(crate) hs: f64,
     pub(crate) y: &'a [f64],
+    pub(crate) y_end: &'a [f64],
 }
 
 impl EventTracker {
@@ -69,9 +72,15 @@ impl EventTracker {
         if self.specs.is_empty() {
             return None;
         }
-        let Step { t, t_new, hs, y } = step;
+        let Step {
+            t,
+            t_new,
+            hs,
+            y,
+            y_end,
+        } = step;
         let (dir, h) = (hs.signum(), hs.abs());
-        sys.events(t_new, &ws.y_new, &mut self.g_new);
+        sys.events(t_new, y_end, &mut self.g_new);
         let tol = 4.0 * f64::EPSILON * (t.abs() + h) + 1e-15 * h;
         let mut hits: Vec<(f64, usize)> = Vec::new();
         for (i, spec) in self.specs.iter().enumerate() {

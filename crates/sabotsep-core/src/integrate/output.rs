@@ -49,12 +49,18 @@ impl<'a> Output<'a> {
         t_out_end: f64,
     ) {
         let Some(te) = self.t_eval else { return };
-        let Step { t, t_new, hs, y } = step;
+        let Step {
+            t,
+            t_new,
+            hs,
+            y,
+            y_end,
+        } = step;
         let dir = hs.signum();
         while self.next < te.len() && (t_out_end - te[self.next]) * dir >= 0.0 {
             let tt = te[self.next];
             if tt == t_new {
-                sol.push(tt, &ws.y_new);
+                sol.push(tt, y_end);
             } else {
                 ws.dense(t, hs, y, tt, &mut self.y_dense);
                 sol.push(tt, &self.y_dense);

@@ -60,6 +60,14 @@ impl Workspace {
         );
     }
 
+    /// Whether the dense output of the step (t, signed hs) is the method's
+    /// continuous extension (not the cubic Hermite of §3.5).
+    pub(crate) fn dense_is_extended(&self, t: f64, hs: f64) -> bool {
+        self.extended
+            .as_ref()
+            .is_some_and(|ext| ext.ready == Some((t, hs)))
+    }
+
     /// DOP853's interpolant (HNW I §II.10, the code's CONTD8): with
     /// r₁ = y, r₂ = y₁ − y, r₃ = h f₀ − r₂, r₄ = r₂ − h f₁ − r₃ and r₅..r₈
     /// the d rows, u(θ) = r₁ + θ(r₂ + θ'(r₃ + θ(r₄ + θ'(r₅ + θ(r₆ + θ'(r₇ + θ r₈)))))),

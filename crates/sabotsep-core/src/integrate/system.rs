@@ -63,4 +63,23 @@ pub trait OdeSystem {
     fn branch(&mut self, _t: f64, _y: &[f64], _part: usize) -> Option<u64> {
         None
     }
+    /// Hold each part on the branch its token names (`None`: each follows
+    /// its state again): f then continues that piece's formulas smoothly
+    /// past its switches, so a step is smooth across them (model.md §3.9).
+    /// The solver holds the branches of each step's start; `branch` still
+    /// names the branch the state is on. The default holds nothing.
+    fn hold_branches(&mut self, _tokens: Option<&[u64]>) {}
+    /// Whether a held f continues part `part` smoothly from branch `from`
+    /// across the switch to `to`: a step over that switch is then ended at
+    /// it on its own dense output, not taken again (model.md §3.9).
+    fn holds_across(&self, _part: usize, _from: u64, _to: u64) -> bool {
+        false
+    }
+    /// The earliest time since the last call at which an evaluation found
+    /// a part's state off the branch it was held on, if any (the solver asks
+    /// after each step: a held f would otherwise carry a step across two
+    /// switches unseen, model.md §3.9). The default holds nothing.
+    fn left_held_branch(&mut self) -> Option<f64> {
+        None
+    }
 }

@@ -11,6 +11,7 @@ use super::problem::{AsymmetricInputs, Problem};
 use super::symmetric::{free_scales, outputs_after, spring_stations};
 use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
+use crate::aero::branch::{self, HeldPieces};
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
 use crate::dynamics::contact::ContactModel;
@@ -147,11 +148,13 @@ struct RegimeLoads {
     branch: u64,
 }
 
+/// `held`: the interaction load's pieces kept through a step (model.md §3.9).
 fn petal_loads(
     p: &Problem,
     s: &BodyState,
     rod: &RodAxis,
     regime: Regime,
+    held: Option<&HeldPieces>,
 ) -> Result<RegimeLoads, AeroError> {
     if regime == Regime::FreeFlight {
         return Ok(RegimeLoads {
@@ -173,7 +176,7 @@ fn petal_loads(
     };
     let interaction = p
         .interaction
-        .load(&p.interaction_surfaces, &p.flow, &pose)?;
+        .load_held(&p.interaction_surfaces, &p.flow, &pose, held)?;
     let acting = interaction.load.moved(&Vector3::zeros(), &g.cg);
     Ok(RegimeLoads {
         acting,
@@ -224,6 +227,11 @@ pub struct AsymmetricSystem<'a> {
     rest: Vec<Matrix3<f64>>,
     specs: Vec<EventSpec>,
     owners: Vec<(usize, Kind)>,
+    /// Each petal's branch token and interaction pieces held through the
+    /// current step (model.md §3.9); `None` for a petal that follows its state.
+    held_pieces: Vec<Option<(u64, HeldPieces)>>,
+    /// The earliest time an evaluation found a petal off its held branch.
+    left_held: Option<f64>,
     /// The latest evaluation and the (t, y) it is of.
     cache: Option<(f64, Vec<f64>, Eval)>,
     scratch: Scratch,
@@ -276,6 +284,8 @@ impl<'a> AsymmetricSystem<'a> {
             rest,
             specs: owners.iter().map(|(_, kind)| kind.spec()).collect(),
             owners,
+            held_pieces: vec![None; n],
+            left_held: None,
             cache: None,
             scratch: Scratch::default(),
         })
@@ -346,7 +356,9 @@ impl<'a> AsymmetricSystem<'a> {
         }
         let rod = self.rod_state(y).map_err(rhs_err)?;
         let axis = self.rod_axis(&rod, k);
-        Ok(petal_loads(p, &s, &axis, regime).map_err(rhs_err)?.branch)
+        Ok(petal_loads(p, &s, &axis, regime, None)
+            .map_err(rhs_err)?
+            .branch)
     }
 
     /// The rod's axis in petal `k`'s rest frame.
@@ -367,6 +379,12 @@ impl<'a> AsymmetricSystem<'a> {
                 None => (Vec::with_capacity(y.len()), None),
             };
             let e = self.compute(y, reuse)?;
+            let left = e.petals.iter().zip(&self.held_pieces).any(|(pe, held)| {
+                held.is_some_and(|(token, _)| branch::leaves_held(token, pe.loads.branch))
+            });
+            if left && self.left_held.is_none_or(|l| t < l) {
+                self.left_held = Some(t);
+            }
             key.clear();
             key.extend_from_slice(y);
             self.cache = Some((t, key, e));
@@ -429,7 +447,8 @@ impl<'a> AsymmetricSystem<'a> {
             let rk = self.rest[k];
             let axis = self.rod_axis(&rod, k);
             let mode = self.modes[k];
-            let loads = petal_loads(p, &s, &axis, mode.regime).map_err(rhs_err)?;
+            let held = self.held_pieces[k].as_ref().map(|(_, pieces)| pieces);
+            let loads = petal_loads(p, &s, &axis, mode.regime, held).map_err(rhs_err)?;
             let act = loads.acting;
             let att = rk * s.attitude.to_rotation_matrix().into_inner();
             let x_n = rk * s.position + station;
@@ -632,6 +651,29 @@ impl OdeSystem for AsymmetricSystem<'_> {
             }
         }
         Some(self.petal_branch(y, part).unwrap_or(u64::MAX))
+    }
+
+    /// A petal in the interaction region holds its pieces (model.md §3.9);
+    /// Newtonian free flight holds none.
+    fn hold_branches(&mut self, tokens: Option<&[u64]>) {
+        let modes = &self.modes;
+        for (k, held) in self.held_pieces.iter_mut().enumerate() {
+            *held = tokens
+                .filter(|_| modes[k].regime == Regime::Interaction)
+                .map(|t| t[k])
+                .filter(|&t| t != u64::MAX)
+                .map(|t| (t, HeldPieces::of_token(t)));
+        }
+        // An evaluation on other pieces is not this one's.
+        self.cache = None;
+    }
+
+    fn holds_across(&self, part: usize, from: u64, to: u64) -> bool {
+        self.modes[part].regime == Regime::Interaction && branch::holds_across(from, to)
+    }
+
+    fn left_held_branch(&mut self) -> Option<f64> {
+        self.left_held.take()
     }
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {

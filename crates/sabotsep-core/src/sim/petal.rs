@@ -5,6 +5,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use super::problem::Problem;
 use super::trajectory::Regime;
+use crate::aero::branch::HeldPieces;
 use crate::aero::interaction::{InteractionLoad, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
 use crate::dynamics::state::{BodyState, Placement};
@@ -116,16 +117,19 @@ fn interaction_pose(problem: &Problem, s: &impl Placement, wind: &Vector3<f64>) 
     }
 }
 
-/// The interaction-region load (model.md §6.4), and the same moved to the cg.
+/// The interaction-region load (model.md §6.4), and the same moved to the
+/// cg; `held`: its pieces kept through a step (§3.9).
 pub fn interaction_cg(
     problem: &Problem,
     s: &impl Placement,
+    held: Option<&HeldPieces>,
 ) -> Result<(InteractionLoad, Load), AeroError> {
     let wind = wind_body(problem, s);
-    let interaction = problem.interaction.load(
+    let interaction = problem.interaction.load_held(
         &problem.interaction_surfaces,
         &problem.flow,
         &interaction_pose(problem, s, &wind),
+        held,
     )?;
     let moved = interaction
         .load
@@ -147,7 +151,7 @@ pub fn newtonian_cg(problem: &Problem, s: &impl Placement) -> Result<Load, AeroE
 /// shadowing's.
 pub fn branch(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<u64, AeroError> {
     match regime {
-        Regime::Interaction => Ok(interaction_cg(problem, s)?.0.branch.token()),
+        Regime::Interaction => Ok(interaction_cg(problem, s, None)?.0.branch.token()),
         Regime::FreeFlight => problem.free_surfaces.branch(
             problem.newtonian,
             problem.flow.free.density,
@@ -156,17 +160,31 @@ pub fn branch(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<u
     }
 }
 
-/// The load of one regime about the cg: only that model is evaluated.
-pub fn acting(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<Load, AeroError> {
+/// The load of one regime about the cg: only that model is evaluated; in
+/// the interaction region also the token of the branch the state is on
+/// (model.md §3.9).
+pub fn acting(
+    problem: &Problem,
+    regime: Regime,
+    s: &impl Placement,
+    held: Option<&HeldPieces>,
+) -> Result<(Load, Option<u64>), AeroError> {
     match regime {
-        Regime::Interaction => Ok(interaction_cg(problem, s)?.1),
-        Regime::FreeFlight => newtonian_cg(problem, s),
+        Regime::Interaction => {
+            let (interaction, load) = interaction_cg(problem, s, held)?;
+            Ok((load, Some(interaction.branch.token())))
+        }
+        Regime::FreeFlight => Ok((newtonian_cg(problem, s)?, None)),
     }
 }
 
-/// Evaluate both regimes' loads for a petal state.
-pub fn loads(problem: &Problem, s: &BodyState) -> Result<PetalLoads, AeroError> {
-    let (interaction, interaction_cg) = interaction_cg(problem, s)?;
+/// Evaluate both regimes' loads for a petal state (`held`: as `acting`).
+pub fn loads(
+    problem: &Problem,
+    s: &BodyState,
+    held: Option<&HeldPieces>,
+) -> Result<PetalLoads, AeroError> {
+    let (interaction, interaction_cg) = interaction_cg(problem, s, held)?;
     Ok(PetalLoads {
         interaction,
         interaction_cg,

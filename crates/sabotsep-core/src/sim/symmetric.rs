@@ -3,12 +3,15 @@
 //! phases, each integrated until a terminal event changes the model:
 //! contact (pivoting on the rod) → interaction (free body) → free flight.
 
+use std::cell::Cell;
+
 use nalgebra::Vector3;
 
 use super::petal;
 use super::problem::Problem;
 use super::trajectory::{EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
+use crate::aero::branch::{self, HeldPieces};
 use crate::dynamics::contact::{hinge_reaction, ContactModel};
 use crate::dynamics::planar::PlanarBody;
 use crate::dynamics::rigid_body::{derivative_of_checked, renormalise};
@@ -122,6 +125,12 @@ pub struct FreePhase<'a> {
     specs: Vec<EventSpec>,
     /// Report the load's branch to the solver (model.md §3.9).
     branches: bool,
+    /// The branch token and interaction pieces held through the current
+    /// step (§3.9), whether an evaluation since the last `rhs` found the
+    /// state off it, and the earliest time one did.
+    held: Option<(u64, HeldPieces)>,
+    off_held: Cell<bool>,
+    left_held: Option<f64>,
 }
 
 impl<'a> FreePhase<'a> {
@@ -137,6 +146,9 @@ impl<'a> FreePhase<'a> {
             contact,
             specs: phase_events(regime, contact),
             branches: true,
+            held: None,
+            off_held: Cell::new(false),
+            left_held: None,
         }
     }
 
@@ -166,7 +178,15 @@ impl<'a> FreePhase<'a> {
         &self,
         body: &impl Placement,
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
-        let load = petal::acting(self.p, self.regime, body).map_err(rhs_err)?;
+        let held = self.held.as_ref();
+        let (load, branch) =
+            petal::acting(self.p, self.regime, body, held.map(|(_, pieces)| pieces))
+                .map_err(rhs_err)?;
+        if let (Some(&(token, _)), Some(actual)) = (held, branch) {
+            if branch::leaves_held(token, actual) {
+                self.off_held.set(true);
+            }
+        }
         let force = body.to_inertial(&load.force);
         let Some(contact) = self.contact else {
             return Ok((force, load.moment, f64::NAN));
@@ -231,10 +251,14 @@ impl OdeSystem for FreePhase<'_> {
         self.p.attitude.state_len()
     }
 
-    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
         // `applied` read y through `BodyState::unpack` or
         // `PlanarBody::from_state`, which checked it.
+        self.off_held.set(false);
         let (force, moment, _) = self.applied(y)?;
+        if self.off_held.get() && self.left_held.is_none_or(|l| t < l) {
+            self.left_held = Some(t);
+        }
         derivative_of_checked(
             self.p.attitude,
             &self.p.geometry.mass_properties,
@@ -267,6 +291,24 @@ impl OdeSystem for FreePhase<'_> {
         Some(branch.unwrap_or(u64::MAX))
     }
 
+    /// In the interaction region the load holds its pieces (model.md
+    /// §3.9); Newtonian free flight holds none.
+    fn hold_branches(&mut self, tokens: Option<&[u64]>) {
+        self.held = tokens
+            .filter(|_| self.regime == Regime::Interaction)
+            .map(|t| t[0])
+            .filter(|&t| t != u64::MAX)
+            .map(|t| (t, HeldPieces::of_token(t)));
+    }
+
+    fn holds_across(&self, _part: usize, from: u64, to: u64) -> bool {
+        self.regime == Regime::Interaction && branch::holds_across(from, to)
+    }
+
+    fn left_held_branch(&mut self) -> Option<f64> {
+        self.left_held.take()
+    }
+
     fn events(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
         let body = self.body(y);
         let clearance = body
@@ -279,7 +321,7 @@ impl OdeSystem for FreePhase<'_> {
         let margin = if self.regime == Regime::Interaction {
             body.as_ref()
                 .ok()
-                .and_then(|b| petal::loads(self.p, b).ok())
+                .and_then(|b| petal::loads(self.p, b, self.held.as_ref().map(|h| &h.1)).ok())
                 .map_or(f64::NAN, |l| l.switch_margin())
         } else {
             f64::NAN
@@ -337,7 +379,7 @@ impl Recorder<'_> {
         // (it need not be valid there): the margin is undefined, NaN.
         let (load, switch_margin) = match regime {
             Regime::Interaction => {
-                let l = petal::loads(self.p, &state).map_err(at)?;
+                let l = petal::loads(self.p, &state, None).map_err(at)?;
                 (l.interaction_cg, l.switch_margin())
             }
             Regime::FreeFlight => (petal::newtonian_cg(self.p, &state).map_err(at)?, f64::NAN),
@@ -509,7 +551,7 @@ pub fn rest_state(p: &Problem) -> BodyState {
 
 fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
     let mut state = rest_state(p);
-    let loads0 = petal::loads(p, &state).map_err(|e| format!("at t = 0: {e}"))?;
+    let loads0 = petal::loads(p, &state, None).map_err(|e| format!("at t = 0: {e}"))?;
     let mut regime = if loads0.switch_margin() <= 0.0 {
         Regime::FreeFlight
     } else {

@@ -122,6 +122,7 @@ fn adapt<P: Patch, F: Fn(&V3, &V3) -> f64>(
     whole: Acc,
     tol: f64,
     depth: u32,
+    budget: &mut u32,
     rules: (&Rule, &Rule),
 ) -> Acc {
     let m = 0.5 * (a + b);
@@ -134,11 +135,35 @@ fn adapt<P: Patch, F: Fn(&V3, &V3) -> f64>(
         .fold(0.0, f64::max);
     // Below ~1e-14 of the panel's own magnitude the difference is round-off.
     let floor = 1e-14 * (halves[6] + halves[7]);
-    if err <= tol.max(floor) || depth >= 30 {
+    // The budget bounds the work where the error does not fall with v (a
+    // kink across u that the fixed u rule cannot resolve): a surface the
+    // rule cannot reach then fails its comparison instead of never ending.
+    if err <= tol.max(floor) || depth >= 30 || *budget == 0 {
         return halves;
     }
-    let mut l = adapt(patch, pressure, a, m, left, 0.5 * tol, depth + 1, rules);
-    let r = adapt(patch, pressure, m, b, right, 0.5 * tol, depth + 1, rules);
+    *budget -= 1;
+    let mut l = adapt(
+        patch,
+        pressure,
+        a,
+        m,
+        left,
+        0.5 * tol,
+        depth + 1,
+        budget,
+        rules,
+    );
+    let r = adapt(
+        patch,
+        pressure,
+        m,
+        b,
+        right,
+        0.5 * tol,
+        depth + 1,
+        budget,
+        rules,
+    );
     add_scaled(&mut l, 1.0, &r);
     l
 }
@@ -171,8 +196,19 @@ pub fn integrate<P: Patch, F: Fn(&V3, &V3) -> f64>(
     }
     let tol = rel_tol * (scale[6] + scale[7]) / panels as f64;
     let mut total = [0.0; 8];
+    let mut budget = 1 << 18;
     for (a, b, p) in coarse {
-        let part = adapt(patch, &pressure, a, b, p, tol, 0, (&u_rule, &v_rule));
+        let part = adapt(
+            patch,
+            &pressure,
+            a,
+            b,
+            p,
+            tol,
+            0,
+            &mut budget,
+            (&u_rule, &v_rule),
+        );
         add_scaled(&mut total, 1.0, &part);
     }
     QuadLoad {
