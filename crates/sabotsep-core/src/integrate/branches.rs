@@ -7,7 +7,9 @@
 //! system names the piece it is on (`OdeSystem::branch`); when the piece at
 //! an accepted step's end differs from the one at its start, the switch is
 //! located by bisection on the step's dense output and the step is cut there
-//! (taken again, shorter), so the next step restarts on the new piece.
+//! (taken again, shorter), so the next step restarts on the new piece. A
+//! system that holds its pieces through a step (`OdeSystem::hold_branches`)
+//! has its step end at such a switch on the dense output instead.
 
 use super::events::Step;
 use super::stepper::Workspace;
@@ -95,11 +97,14 @@ impl BranchWatch {
     /// The verdict on a step that passed its error test, its dense output
     /// formed. A change of branch between its ends is located by bisection
     /// on the dense output, each probe evaluating only the parts that
-    /// changed, and the step cut before it; a change at either end (within
-    /// the location tolerance) is taken as it is. The step that ends at a
-    /// cut is not checked again: the next one starts on the branch found
-    /// past the switch (chasing the switch on the shorter step's own dense
-    /// output, a rounding error away, would take steps of ~1e-15 s).
+    /// changed. A switch the step's held stages continued across ends the
+    /// step there on its dense output (`TruncateAt`); any other is cut
+    /// before (`CutAt`, the step taken again shorter). A change at the end
+    /// (within the location tolerance) is taken as it is, one at the start
+    /// ends the step there. The step that ends at a cut is not checked
+    /// again: the next one starts on the branch found past the switch
+    /// (chasing the switch on the shorter step's own dense output, a
+    /// rounding error away, would take steps of ~1e-15 s).
     pub(crate) fn check<S: OdeSystem>(
         &mut self,
         sys: &mut S,
