@@ -159,12 +159,12 @@ fn absolute_reading_is_the_gauge_load_plus_the_leeward_faces() {
         };
         let g = gauge
             .interaction
-            .load(&gauge.interaction_surfaces, &gauge.flow, &pose)
+            .load(&gauge.interaction_surfaces, &gauge.flow, &pose, None)
             .unwrap()
             .load;
         let a = absolute
             .interaction
-            .load(&absolute.interaction_surfaces, &absolute.flow, &pose)
+            .load(&absolute.interaction_surfaces, &absolute.flow, &pose, None)
             .unwrap()
             .load;
         // The leeward levels written here (NACA 1135 eqs. 171, 44; Cp_b = −1/M∞²).

@@ -112,19 +112,10 @@ impl std::ops::Deref for InteractionVariant {
 }
 
 impl InteractionVariant {
-    /// The interaction load about O, whichever model is selected.
+    /// The interaction load about O, whichever model is selected, with the
+    /// paper model's pieces `held` kept (model.md §3.9; `None`: the pose's
+    /// own); the analytical pressures have none.
     pub fn load(
-        &self,
-        surfaces: &InteractionSurfaces,
-        flow: &FlowState,
-        pose: &InteractionPose,
-    ) -> Result<InteractionLoad, AeroError> {
-        self.load_held(surfaces, flow, pose, None)
-    }
-
-    /// `load` with the paper model's pieces `held` kept (model.md §3.9);
-    /// the analytical pressures have none.
-    pub fn load_held(
         &self,
         surfaces: &InteractionSurfaces,
         flow: &FlowState,

@@ -41,7 +41,8 @@ const PULSE_SHIFT: u32 = 8;
 
 /// The pieces a held evaluation keeps (model.md §3.9), read back from the
 /// token of the step's start: the outer surface's level formula and the
-/// pulse's piece at each of its stations.
+/// pulse's piece at each of its stations. A state the loads refused
+/// (`u64::MAX`) holds none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct HeldPieces {
     pub leeward: Option<LeewardPiece>,
@@ -50,7 +51,10 @@ pub struct HeldPieces {
 }
 
 impl HeldPieces {
-    pub fn of_token(token: u64) -> Self {
+    pub fn of_token(token: u64) -> Option<Self> {
+        if token == u64::MAX {
+            return None;
+        }
         let leeward = match (token >> 6) & 3 {
             1 => Some(LeewardPiece::Unpitched),
             2 => Some(LeewardPiece::Expanding),
@@ -58,10 +62,10 @@ impl HeldPieces {
             _ => None,
         };
         let pulse = token >> PULSE_SHIFT;
-        Self {
+        Some(Self {
             leeward,
             pulse_pieces: (pulse != 0).then(|| pulse - 1),
-        }
+        })
     }
 
     /// The held piece of the pulse at station `index` of `count` (the
@@ -88,9 +92,10 @@ pub fn holds_across(from: u64, to: u64) -> bool {
 
 /// Whether a state on branch `actual` is off the pieces a held evaluation
 /// keeps from branch `held` (model.md §3.9): the pulse's and the leeward
-/// level's. The other pieces follow the state in every evaluation anyway.
+/// level's. The other pieces follow the state in every evaluation anyway,
+/// and a refused state (`u64::MAX`) holds none.
 pub fn leaves_held(held: u64, actual: u64) -> bool {
-    (held ^ actual) & !UNHELD_BITS != 0
+    held != u64::MAX && (held ^ actual) & !UNHELD_BITS != 0
 }
 
 impl LoadBranch {

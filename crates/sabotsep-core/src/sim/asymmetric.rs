@@ -176,7 +176,7 @@ fn petal_loads(
     };
     let interaction = p
         .interaction
-        .load_held(&p.interaction_surfaces, &p.flow, &pose, held)?;
+        .load(&p.interaction_surfaces, &p.flow, &pose, held)?;
     let acting = interaction.load.moved(&Vector3::zeros(), &g.cg);
     Ok(RegimeLoads {
         acting,
@@ -227,9 +227,9 @@ pub struct AsymmetricSystem<'a> {
     rest: Vec<Matrix3<f64>>,
     specs: Vec<EventSpec>,
     owners: Vec<(usize, Kind)>,
-    /// Each petal's branch token and interaction pieces held through the
-    /// current step (model.md §3.9); `None` for a petal that follows its state.
-    held_pieces: Vec<Option<(u64, HeldPieces)>>,
+    /// The branch token each petal is held on through the current step
+    /// (model.md §3.9); `None` for a petal that follows its state.
+    held_tokens: Vec<Option<u64>>,
     /// The earliest time an evaluation found a petal off its held branch.
     left_held: Option<f64>,
     /// The latest evaluation and the (t, y) it is of.
@@ -284,7 +284,7 @@ impl<'a> AsymmetricSystem<'a> {
             rest,
             specs: owners.iter().map(|(_, kind)| kind.spec()).collect(),
             owners,
-            held_pieces: vec![None; n],
+            held_tokens: vec![None; n],
             left_held: None,
             cache: None,
             scratch: Scratch::default(),
@@ -379,8 +379,8 @@ impl<'a> AsymmetricSystem<'a> {
                 None => (Vec::with_capacity(y.len()), None),
             };
             let e = self.compute(y, reuse)?;
-            let left = e.petals.iter().zip(&self.held_pieces).any(|(pe, held)| {
-                held.is_some_and(|(token, _)| branch::leaves_held(token, pe.loads.branch))
+            let left = e.petals.iter().zip(&self.held_tokens).any(|(pe, held)| {
+                held.is_some_and(|token| branch::leaves_held(token, pe.loads.branch))
             });
             if left && self.left_held.is_none_or(|l| t < l) {
                 self.left_held = Some(t);
@@ -447,8 +447,8 @@ impl<'a> AsymmetricSystem<'a> {
             let rk = self.rest[k];
             let axis = self.rod_axis(&rod, k);
             let mode = self.modes[k];
-            let held = self.held_pieces[k].as_ref().map(|(_, pieces)| pieces);
-            let loads = petal_loads(p, &s, &axis, mode.regime, held).map_err(rhs_err)?;
+            let pieces = self.held_tokens[k].and_then(HeldPieces::of_token);
+            let loads = petal_loads(p, &s, &axis, mode.regime, pieces.as_ref()).map_err(rhs_err)?;
             let act = loads.acting;
             let att = rk * s.attitude.to_rotation_matrix().into_inner();
             let x_n = rk * s.position + station;
@@ -657,12 +657,10 @@ impl OdeSystem for AsymmetricSystem<'_> {
     /// Newtonian free flight holds none.
     fn hold_branches(&mut self, tokens: Option<&[u64]>) {
         let modes = &self.modes;
-        for (k, held) in self.held_pieces.iter_mut().enumerate() {
+        for (k, held) in self.held_tokens.iter_mut().enumerate() {
             *held = tokens
                 .filter(|_| modes[k].regime == Regime::Interaction)
-                .map(|t| t[k])
-                .filter(|&t| t != u64::MAX)
-                .map(|t| (t, HeldPieces::of_token(t)));
+                .map(|t| t[k]);
         }
         // An evaluation on other pieces is not this one's.
         self.cache = None;

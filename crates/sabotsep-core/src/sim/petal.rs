@@ -125,7 +125,7 @@ pub fn interaction_cg(
     held: Option<&HeldPieces>,
 ) -> Result<(InteractionLoad, Load), AeroError> {
     let wind = wind_body(problem, s);
-    let interaction = problem.interaction.load_held(
+    let interaction = problem.interaction.load(
         &problem.interaction_surfaces,
         &problem.flow,
         &interaction_pose(problem, s, &wind),

@@ -3,8 +3,6 @@
 //! phases, each integrated until a terminal event changes the model:
 //! contact (pivoting on the rod) → interaction (free body) → free flight.
 
-use std::cell::Cell;
-
 use nalgebra::Vector3;
 
 use super::petal;
@@ -125,11 +123,9 @@ pub struct FreePhase<'a> {
     specs: Vec<EventSpec>,
     /// Report the load's branch to the solver (model.md §3.9).
     branches: bool,
-    /// The branch token and interaction pieces held through the current
-    /// step (§3.9), whether an evaluation since the last `rhs` found the
-    /// state off it, and the earliest time one did.
-    held: Option<(u64, HeldPieces)>,
-    off_held: Cell<bool>,
+    /// The branch token held through the current step (§3.9), and the
+    /// earliest time an evaluation found the state off its pieces.
+    held: Option<u64>,
     left_held: Option<f64>,
 }
 
@@ -147,7 +143,6 @@ impl<'a> FreePhase<'a> {
             specs: phase_events(regime, contact),
             branches: true,
             held: None,
-            off_held: Cell::new(false),
             left_held: None,
         }
     }
@@ -164,9 +159,10 @@ impl<'a> FreePhase<'a> {
     }
 
     /// The aerodynamic load and, on the rod, the contact's (model.md §4.4):
-    /// force in the rest frame, moment about the cg (body), and the hold
-    /// function whose fall through zero is the lift-off (NaN off the rod).
-    fn applied(&self, y: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
+    /// force in the rest frame, moment about the cg (body), the hold
+    /// function whose fall through zero is the lift-off (NaN off the rod),
+    /// and whether the state is off the pieces the load holds (§3.9).
+    fn applied(&self, y: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>, f64, bool), RhsError> {
         match self.p.attitude {
             AttitudeForm::Planar => self.applied_to(&PlanarBody::from_state(y).map_err(rhs_err)?),
             _ => self.applied_to(&self.body(y)?),
@@ -177,19 +173,17 @@ impl<'a> FreePhase<'a> {
     fn applied_to(
         &self,
         body: &impl Placement,
-    ) -> Result<(Vector3<f64>, Vector3<f64>, f64), RhsError> {
-        let held = self.held.as_ref();
+    ) -> Result<(Vector3<f64>, Vector3<f64>, f64, bool), RhsError> {
+        let pieces = self.held.and_then(HeldPieces::of_token);
         let (load, branch) =
-            petal::acting(self.p, self.regime, body, held.map(|(_, pieces)| pieces))
-                .map_err(rhs_err)?;
-        if let (Some(&(token, _)), Some(actual)) = (held, branch) {
-            if branch::leaves_held(token, actual) {
-                self.off_held.set(true);
-            }
-        }
+            petal::acting(self.p, self.regime, body, pieces.as_ref()).map_err(rhs_err)?;
+        let off_held = match (self.held, branch) {
+            (Some(token), Some(actual)) => branch::leaves_held(token, actual),
+            _ => false,
+        };
         let force = body.to_inertial(&load.force);
         let Some(contact) = self.contact else {
-            return Ok((force, load.moment, f64::NAN));
+            return Ok((force, load.moment, f64::NAN, off_held));
         };
         let mp = &self.p.geometry.mass_properties;
         match contact {
@@ -200,7 +194,7 @@ impl<'a> FreePhase<'a> {
                 // The rod pushes only: a pulling contact has released.
                 let push = normal.max(0.0);
                 let moment = load.moment + push * c.cross(&n_body);
-                Ok((force + push * n, moment, normal))
+                Ok((force + push * n, moment, normal, off_held))
             }
             ContactModel::Hinge => {
                 let (c, n) = contact_geometry(self.p, body);
@@ -215,7 +209,7 @@ impl<'a> FreePhase<'a> {
                         })?;
                 let reaction_n = body.to_inertial(&reaction);
                 let moment = load.moment + c.cross(&reaction);
-                Ok((force + reaction_n, moment, reaction_n.dot(&n)))
+                Ok((force + reaction_n, moment, reaction_n.dot(&n), off_held))
             }
             ContactModel::Springs(springs) => {
                 let (mut force, mut moment) = (force, load.moment);
@@ -236,7 +230,7 @@ impl<'a> FreePhase<'a> {
                     lowest = lowest.min(gap);
                 }
                 // Held until both stations have lifted clear of the springs.
-                Ok((force, moment, springs.gap + START_SLACK - lowest))
+                Ok((force, moment, springs.gap + START_SLACK - lowest, off_held))
             }
         }
     }
@@ -254,9 +248,8 @@ impl OdeSystem for FreePhase<'_> {
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
         // `applied` read y through `BodyState::unpack` or
         // `PlanarBody::from_state`, which checked it.
-        self.off_held.set(false);
-        let (force, moment, _) = self.applied(y)?;
-        if self.off_held.get() && self.left_held.is_none_or(|l| t < l) {
+        let (force, moment, _, off_held) = self.applied(y)?;
+        if off_held && self.left_held.is_none_or(|l| t < l) {
             self.left_held = Some(t);
         }
         derivative_of_checked(
@@ -296,9 +289,7 @@ impl OdeSystem for FreePhase<'_> {
     fn hold_branches(&mut self, tokens: Option<&[u64]>) {
         self.held = tokens
             .filter(|_| self.regime == Regime::Interaction)
-            .map(|t| t[0])
-            .filter(|&t| t != u64::MAX)
-            .map(|t| (t, HeldPieces::of_token(t)));
+            .map(|t| t[0]);
     }
 
     fn holds_across(&self, _part: usize, from: u64, to: u64) -> bool {
@@ -321,7 +312,10 @@ impl OdeSystem for FreePhase<'_> {
         let margin = if self.regime == Regime::Interaction {
             body.as_ref()
                 .ok()
-                .and_then(|b| petal::loads(self.p, b, self.held.as_ref().map(|h| &h.1)).ok())
+                .and_then(|b| {
+                    let pieces = self.held.and_then(HeldPieces::of_token);
+                    petal::loads(self.p, b, pieces.as_ref()).ok()
+                })
                 .map_or(f64::NAN, |l| l.switch_margin())
         } else {
             f64::NAN
