@@ -247,6 +247,36 @@ fn terminal_event_state_has_the_steps_accuracy_not_the_cubics() {
     assert_eq!(sol.y_last().unwrap()[0], sol.events[0].y[0]);
 }
 
+#[test]
+fn a_terminal_event_on_dop853s_extension_has_the_steps_accuracy_unrefined() {
+    // model.md §3.5: on DOP853's continuous extension (order 7 inside the
+    // step) the dense output's event stands; no real step refines it, and
+    // it is as accurate as the steps' ends. y' = y crossing 1e6 again.
+    let tab = builtin("dop853").unwrap();
+    let t_exact = 1e6f64.ln();
+    for tol in [1e-7, 1e-9, 1e-11] {
+        let mut sys = Exponential::with_level(1.0, 1e6, Direction::Rising, true);
+        let opts = Options {
+            propagate: Propagate::Higher,
+            ..tight(tol)
+        };
+        let sol = solve(&mut sys, &tab, (0.0, 30.0), &[1.0], &opts).unwrap();
+        let hit = &sol.events[0];
+        // The event's error against the global error the steps carry
+        // (relative: y = e^t grows, so an error in t is one in y).
+        let dt = (hit.t - t_exact).abs();
+        let dy = (hit.y[0] / hit.t.exp() - 1.0).abs();
+        let prior = sol.t.len() - 2;
+        let dy_step = (sol.y_at(prior)[0] / sol.t[prior].exp() - 1.0).abs();
+        println!("tol {tol:e}: event dt {dt:.1e} dy {dy:.1e}; last step end dy {dy_step:.1e}");
+        assert!(
+            dy <= 2.0 * dy_step + 1e-14 && dt <= 2.0 * dy_step + 1e-14,
+            "tol {tol:e}: dt {dt:e}, dy {dy:e}, the steps' {dy_step:e}"
+        );
+        assert_eq!(sol.y_last().unwrap()[0], hit.y[0]);
+    }
+}
+
 /// y' = (1, 2t): exact under any Runge-Kutta step. An event on t² = 0.36 is
 /// terminal; the right-hand side turns non-finite at one chosen call, which
 /// falls inside the second refinement step of the terminal event.

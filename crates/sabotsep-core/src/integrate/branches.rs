@@ -19,6 +19,10 @@ use super::system::OdeSystem;
 /// that straddles a kink by δ errs by O(δ²·|Δf'|), one across a jump by
 /// O(δ·|Δf|).
 const LOCATE_FRACTION: f64 = 1e-12;
+/// The bracket of a switch every changed part is held across (a kink of f
+/// the step's dense output continues): its error is quadratic in δ, so
+/// this fraction errs as much as a jump located to `LOCATE_FRACTION`.
+const KINK_FRACTION: f64 = 1e-6;
 
 /// What to do with a step that passed its error test.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,33 +143,46 @@ impl BranchWatch {
             return Verdict::Take;
         }
         self.past.clone_from(&self.at_end);
-        let (mut before, mut after) = (t, t_new);
+        let extended = ws.dense_is_extended(t, hs);
+        // Did the step's stages hold every part past the switch on its
+        // start's branch across it? Then the dense output is the solution up
+        // to the switch, if it is the method's continuous extension (the
+        // cubic Hermite's O(h⁴) is not accurate enough to end a step on: the
+        // step is cut and taken again).
+        let held_across = |sys: &S, at_start: &[u64], past: &[u64]| {
+            extended
+                && (0..past.len())
+                    .filter(|&k| past[k] != at_start[k])
+                    .all(|k| sys.holds_across(k, at_start[k], past[k]))
+        };
+        // A kink at the end is located loosely; should the branches past it
+        // not be held across, the bracket is narrowed on to the jump's.
+        let kink_tol = KINK_FRACTION * hs.abs() + tol;
+        let mut bracket = (t, t_new);
         let mut y_dense = std::mem::take(&mut self.y_dense);
         let mut changed = std::mem::take(&mut self.changed);
-        while (after - before).abs() > tol {
-            let mid = 0.5 * (before + after);
-            ws.dense(t, hs, y, mid, &mut y_dense);
-            // Past the switch once any changed part has left its branch;
-            // the part found to have left is asked first at the next probe.
-            let moved = changed
-                .iter()
-                .position(|&k| self.probe(sys, mid, &y_dense, k) != self.at_start[k]);
-            if let Some(i) = moved {
-                changed.swap(0, i);
-                after = mid;
-            } else {
-                before = mid;
+        let mut past = std::mem::take(&mut self.past);
+        for width in [kink_tol, tol] {
+            if width > tol && !held_across(sys, &self.at_start, &self.at_end) {
+                continue;
+            }
+            bracket = self.bisect(sys, ws, step, bracket, width, &mut changed, &mut y_dense);
+            past.clone_from(&self.at_end);
+            if bracket.1 != t_new {
+                // The branches at `after`: the unchanged parts on their
+                // start's, the changed ones as found there.
+                ws.dense(t, hs, y, bracket.1, &mut y_dense);
+                past.clone_from(&self.at_start);
+                for &k in &changed {
+                    past[k] = self.probe(sys, bracket.1, &y_dense, k);
+                }
+            }
+            if held_across(sys, &self.at_start, &past) {
+                break;
             }
         }
-        if after != t_new {
-            // The branches at `after`: the unchanged parts on their start's,
-            // the changed ones as found there.
-            ws.dense(t, hs, y, after, &mut y_dense);
-            self.past.clone_from(&self.at_start);
-            for &k in &changed {
-                self.past[k] = self.probe(sys, after, &y_dense, k);
-            }
-        }
+        let (before, after) = bracket;
+        self.past = past;
         self.changed = changed;
         self.y_dense = y_dense;
         if (t_new - after).abs() <= tol {
@@ -173,16 +190,7 @@ impl BranchWatch {
         }
         // A switch at the step's start ends the step there, to start again
         // past it: a part held across it kept the old branch in every stage.
-        // Past the start, the parts past the switch at `after`: did the
-        // step's stages hold them on their start's branches across it? Then
-        // the dense output is the solution up to the switch, if it is the
-        // method's continuous extension (the cubic Hermite's O(h⁴) is not
-        // accurate enough to end a step on: the step is cut and taken again).
-        let truncate = (before - t).abs() <= tol
-            || ws.dense_is_extended(t, hs)
-                && (0..self.past.len())
-                    .filter(|&k| self.past[k] != self.at_start[k])
-                    .all(|k| sys.holds_across(k, self.at_start[k], self.past[k]));
+        let truncate = (before - t).abs() <= tol || held_across(sys, &self.at_start, &self.past);
         if truncate {
             self.at_end.clone_from(&self.past);
             return Verdict::TruncateAt {
@@ -192,6 +200,37 @@ impl BranchWatch {
         }
         self.cut = Some((before, after));
         Verdict::CutAt(before)
+    }
+
+    /// Narrow the bracket of the first switch of the `changed` parts on the
+    /// step's dense output to `width`. Past the switch once any changed part
+    /// has left its branch; the part found to have left is asked first at
+    /// the next probe.
+    #[allow(clippy::too_many_arguments)]
+    fn bisect<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        ws: &Workspace,
+        step: Step,
+        (mut before, mut after): (f64, f64),
+        width: f64,
+        changed: &mut [usize],
+        y_dense: &mut [f64],
+    ) -> (f64, f64) {
+        while (after - before).abs() > width {
+            let mid = 0.5 * (before + after);
+            ws.dense(step.t, step.hs, step.y, mid, y_dense);
+            let moved = changed
+                .iter()
+                .position(|&k| self.probe(sys, mid, y_dense, k) != self.at_start[k]);
+            if let Some(i) = moved {
+                changed.swap(0, i);
+                after = mid;
+            } else {
+                before = mid;
+            }
+        }
+        (before, after)
     }
 
     /// The checked step is taken: its end's branch is the next step's

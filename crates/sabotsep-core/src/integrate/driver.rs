@@ -390,6 +390,12 @@ impl<'a> Run<'a> {
         self.out
             .within_step(&mut self.sol, &self.ws, step, t_out_end);
         if let Some((i, t_dense)) = stop {
+            // The continuous extension is as accurate as the step's end: the
+            // event stands where it put it (model.md §3.5).
+            if self.ws.dense_is_extended(t, hs) {
+                stop_at_terminal(&mut self.sol, &self.out, i, None, &[]);
+                return Ok(true);
+            }
             let bracket = self.events.bracket(i);
             let (tab, w, e) = (self.tab, &self.w, &self.e);
             // The refinement takes real steps from the start; not the end.

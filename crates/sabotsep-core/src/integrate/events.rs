@@ -90,8 +90,7 @@ impl EventTracker {
             let (y_dense, g_tmp) = (&mut self.y_dense, &mut self.g_tmp);
             let mut g_at = |tt: f64| {
                 ws.dense(t, hs, y, tt, y_dense);
-                sys.events(tt, y_dense, g_tmp);
-                g_tmp[i]
+                sys.event(tt, y_dense, i, g_tmp)
             };
             let root = locate(&mut g_at, t, t_new, self.g_old[i], self.g_new[i], tol);
             hits.push((root, i));
@@ -223,8 +222,7 @@ impl RealSteps {
         if !self.finite {
             return g1;
         }
-        sys.events(tau, &ws.y_new, &mut self.g);
-        let gi = self.g[i];
+        let gi = sys.event(tau, &ws.y_new, i, &mut self.g);
         if gi == 0.0 || (gi > 0.0) == (g1 > 0.0) {
             let far = self.far.get_or_insert_with(|| (tau, ws.y_new.clone()));
             far.0 = tau;

@@ -50,6 +50,14 @@ pub trait OdeSystem {
         &[]
     }
     fn events(&mut self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
+    /// Event `i`'s function alone at (t, y), what a root search reads; `g`
+    /// has room for every event's. The default evaluates them all; a system
+    /// whose functions cost differently may compute only this one (the same
+    /// value `events` gives).
+    fn event(&mut self, t: f64, y: &[f64], i: usize, g: &mut [f64]) -> f64 {
+        self.events(t, y, g);
+        g[i]
+    }
     /// How many parts of the right-hand side switch branch on their own
     /// (the petals of a coupled discard, say): a probe while a switch is
     /// located evaluates only the parts that switched (model.md §3.9).

@@ -187,6 +187,13 @@ fn petal_loads(
     })
 }
 
+/// Interaction minus Newtonian radial force on a petal in the interaction
+/// region, N: the free-flight event's function (model.md §7.4).
+fn switch_margin(p: &Problem, s: &BodyState, interaction: &Load) -> Result<f64, RhsError> {
+    let newtonian = petal::newtonian_cg(p, s).map_err(rhs_err)?;
+    Ok(interaction.force.y - newtonian.force.y)
+}
+
 // ---------------------------------------------------------------- the system
 
 /// One petal at one evaluation.
@@ -223,6 +230,9 @@ struct Eval {
 pub struct AsymmetricSystem<'a> {
     p: &'a Problem,
     rod: &'a AsymmetricInputs,
+    /// The petals carried, by number: all of them, or one flying apart with
+    /// the rod (model.md §7.6.8). Everything per petal below is in this order.
+    ids: Vec<usize>,
     modes: Vec<PetalMode>,
     rest: Vec<Matrix3<f64>>,
     specs: Vec<EventSpec>,
@@ -252,16 +262,32 @@ struct Scratch {
 impl<'a> AsymmetricSystem<'a> {
     /// The system of a problem with `simulation.discard = "asymmetric"`.
     pub fn new(p: &'a Problem, modes: Vec<PetalMode>) -> Result<Self, String> {
-        let rod = p
-            .asymmetric
-            .as_ref()
-            .ok_or("the problem has no rod data (simulation.discard is not \"asymmetric\")")?;
         let n = p.geometry.count;
         if modes.len() != n {
             return Err(format!("{} petal modes for {n} petals", modes.len()));
         }
-        let rest = (0..n)
-            .map(|k| rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / n as f64))
+        Self::carrying(p, (0..n).collect(), modes)
+    }
+
+    /// Petal `k` (from 0) alone with the rod, in `mode`: once every petal
+    /// flies free nothing else acts on either (model.md §7.6.8). State:
+    /// petal k's states, then the rod's.
+    pub fn apart(p: &'a Problem, k: usize, mode: PetalMode) -> Result<Self, String> {
+        if k >= p.geometry.count {
+            return Err(format!("petal {} of {}", k + 1, p.geometry.count));
+        }
+        Self::carrying(p, vec![k], vec![mode])
+    }
+
+    fn carrying(p: &'a Problem, ids: Vec<usize>, modes: Vec<PetalMode>) -> Result<Self, String> {
+        let rod = p
+            .asymmetric
+            .as_ref()
+            .ok_or("the problem has no rod data (simulation.discard is not \"asymmetric\")")?;
+        let (n, count) = (ids.len(), p.geometry.count);
+        let rest = ids
+            .iter()
+            .map(|&k| rest_to_inertial(2.0 * std::f64::consts::PI * k as f64 / count as f64))
             .collect();
         let mut owners = Vec::new();
         for (k, m) in modes.iter().enumerate() {
@@ -280,6 +306,7 @@ impl<'a> AsymmetricSystem<'a> {
         Ok(Self {
             p,
             rod,
+            ids,
             modes,
             rest,
             specs: owners.iter().map(|(_, kind)| kind.spec()).collect(),
@@ -302,7 +329,7 @@ impl<'a> AsymmetricSystem<'a> {
 
     /// Offset of the rod's 13 states (position, velocity, quaternion, h).
     pub fn rod_offset(&self) -> usize {
-        self.p.geometry.count * self.petal_len()
+        self.ids.len() * self.petal_len()
     }
 
     /// Petal k's state in its rest frame.
@@ -401,13 +428,24 @@ impl<'a> AsymmetricSystem<'a> {
         if !e.margins {
             for (pe, mode) in e.petals.iter_mut().zip(modes) {
                 if mode.regime == Regime::Interaction {
-                    let newtonian = petal::newtonian_cg(p, &pe.state).map_err(rhs_err)?;
-                    pe.loads.switch_margin = pe.acting.force.y - newtonian.force.y;
+                    pe.loads.switch_margin = switch_margin(p, &pe.state, &pe.acting)?;
                 }
             }
             e.margins = true;
         }
         Ok(e)
+    }
+
+    /// Petal `k`'s switch margin at y from its own loads alone (no other
+    /// petal's, no coupled solve): what `with_margins` gives it.
+    fn margin_alone(&self, y: &[f64], k: usize) -> Result<f64, RhsError> {
+        let s = self.petal_state(y, k).map_err(rhs_err)?;
+        let rod = self.rod_state(y).map_err(rhs_err)?;
+        let pieces = self.held_tokens[k].and_then(HeldPieces::of_token);
+        let axis = self.rod_axis(&rod, k);
+        let loads = petal_loads(self.p, &s, &axis, Regime::Interaction, pieces.as_ref())
+            .map_err(rhs_err)?;
+        switch_margin(self.p, &s, &loads.acting)
     }
 
     /// The latest evaluation (after a successful `evaluate`).
@@ -417,7 +455,7 @@ impl<'a> AsymmetricSystem<'a> {
 
     fn compute(&mut self, y: &[f64], reuse: Option<Eval>) -> Result<Eval, RhsError> {
         let p = self.p;
-        let n = p.geometry.count;
+        let n = self.ids.len();
         let mp = p.geometry.mass_properties;
         let rod = self.rod_state(y).map_err(rhs_err)?;
         let rod_mp = self.rod.rod.mass_properties;
@@ -637,7 +675,7 @@ impl OdeSystem for AsymmetricSystem<'_> {
 
     /// Each petal's load switches on its own (model.md §3.9).
     fn branch_parts(&self) -> usize {
-        self.p.geometry.count
+        self.ids.len()
     }
 
     /// Petal `part`'s load branch (model.md §3.9): from the evaluation at
@@ -674,6 +712,23 @@ impl OdeSystem for AsymmetricSystem<'_> {
         self.left_held.take()
     }
 
+    /// A release's function is the clock's, a free-flight one its petal's
+    /// loads alone; a hold's needs the coupled solve but no margins.
+    fn event(&mut self, t: f64, y: &[f64], i: usize, g: &mut [f64]) -> f64 {
+        let (k, kind) = self.owners[i];
+        match kind {
+            Kind::Release => t - self.rod.release_delays[self.ids[k]],
+            Kind::FreeFlight => self.margin_alone(y, k).unwrap_or(f64::NAN),
+            Kind::LiftOff | Kind::HingeReleased => {
+                self.evaluate(t, y).map_or(f64::NAN, |e| e.petals[k].hold)
+            }
+            Kind::Pressed | Kind::RodContact => {
+                self.events(t, y, g);
+                g[i]
+            }
+        }
+    }
+
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let ok = self.with_margins(t, y).is_ok();
         let e = ok.then(|| self.last());
@@ -681,7 +736,7 @@ impl OdeSystem for AsymmetricSystem<'_> {
         for (gi, &(k, kind)) in g.iter_mut().zip(&self.owners) {
             *gi = match (e, kind) {
                 (None, _) => f64::NAN,
-                (_, Kind::Release) => t - delays[k],
+                (_, Kind::Release) => t - delays[self.ids[k]],
                 (Some(e), Kind::FreeFlight) => e.petals[k].loads.switch_margin,
                 (Some(e), Kind::LiftOff | Kind::HingeReleased) => e.petals[k].hold,
                 (Some(e), Kind::Pressed) => e.petals[k].front_gap + START_SLACK,
