@@ -160,8 +160,18 @@ fn reproduces_the_symmetric_run(contact: Contact) {
         // The same steps, but for cuts a rounding error after a step's
         // start: the four petals' copies of one switch, computed in frames
         // turned by 90°, can fall 1e-17 s apart (model.md §3.9).
-        let steps = |tr: &Trajectory| tr.steps.iter().filter(|s| s.dt.abs() > 1e-12).count();
-        assert_eq!(steps(&asym), steps(&sym));
+        // Once every petal flies free each flies apart with the rod, on the
+        // symmetric run's steps (model.md §7.6.8).
+        let steps = |tr: &Trajectory, apart: bool| {
+            tr.steps
+                .iter()
+                .filter(|s| s.dt.abs() > 1e-12)
+                .filter(|s| (s.regime == Regime::FreeFlight && !s.on_rod) == apart)
+                .count()
+        };
+        assert_eq!(steps(&asym, false), steps(&sym, false));
+        assert!(steps(&sym, true) > 0);
+        assert_eq!(steps(&asym, true), 4 * steps(&sym, true));
         1e-9
     } else {
         2e-5
@@ -658,4 +668,95 @@ fn a_petals_branch_alone_is_the_one_of_the_whole_evaluation() {
     }
     // The states reach more than one branch of some petal.
     assert!(tokens.len() > 4, "{tokens:?}");
+}
+
+/// Every petal free of the rod in free flight, 1 mm off it and moving out
+/// at 5 m/s, turning at its own rate (model.md §7.6.8).
+fn flying_free() -> (Problem, Vec<PetalMode>, Vec<f64>) {
+    let p = perturbed(Contact::Frictionless);
+    let modes = vec![mode(Regime::FreeFlight, Hold::Free); 4];
+    let mut y = initial_state(&p, p.asymmetric.as_ref().unwrap()).unwrap();
+    for k in 0..4 {
+        y[13 * k + 1] += 1e-3;
+        y[13 * k + 4] += 5.0;
+    }
+    (p, modes, y)
+}
+
+/// Petal k's states and the rod's, out of the whole system's.
+fn apart_state(y: &[f64], k: usize) -> Vec<f64> {
+    let mut y_k = y[13 * k..13 * (k + 1)].to_vec();
+    y_k.extend_from_slice(&y[52..65]);
+    y_k
+}
+
+#[test]
+fn once_every_petal_flies_free_no_body_moves_another() {
+    // The premise of flying apart (model.md §7.6.8): the whole system's
+    // derivative of petal k and of the rod is the one of petal k alone with
+    // the rod, whatever the other petals' states, and the rod's is force-
+    // and torque-free.
+    let (p, modes, y0) = flying_free();
+    let mut whole = AsymmetricSystem::new(&p, modes.clone()).unwrap();
+    let mut f = vec![0.0; 65];
+    whole.rhs(0.0, &y0, &mut f).unwrap();
+    for k in 0..4 {
+        // The other petals moved by a millimetre and turned by 10 mrad.
+        let mut y = y0.clone();
+        for j in (0..4).filter(|&j| j != k) {
+            y[13 * j + 2] += 1e-3;
+            y[13 * j + 8] += 1e-2;
+        }
+        let mut f_moved = vec![0.0; 65];
+        whole.rhs(0.0, &y, &mut f_moved).unwrap();
+        let mut alone = AsymmetricSystem::apart(&p, k, modes[k]).unwrap();
+        let mut f_k = vec![0.0; 26];
+        alone.rhs(0.0, &apart_state(&y0, k), &mut f_k).unwrap();
+        assert_eq!(
+            &f_moved[13 * k..13 * (k + 1)],
+            &f[13 * k..13 * (k + 1)],
+            "petal {k}"
+        );
+        assert_eq!(&f_k[..13], &f[13 * k..13 * (k + 1)], "petal {k} alone");
+        assert_eq!(&f_k[13..], &f[52..], "the rod with petal {k}");
+    }
+    // The rod at rest on its path stays so: no force, no torque.
+    assert!(f[52..65].iter().all(|v| *v == 0.0), "{:?}", &f[52..65]);
+}
+
+#[test]
+fn flying_apart_gives_the_whole_systems_motion() {
+    // Two formulations: the whole system on shared steps against each petal
+    // with the rod on its own steps, 1 ms from the same state at rtol
+    // 1e-10. The motion must agree to the tolerance, not to rounding: the
+    // steps differ.
+    let (p, modes, y0) = flying_free();
+    let opts = integrate::Options {
+        rtol: 1e-10,
+        atol: integrate::Atol::Scalar(1e-13),
+        ..p.options.clone()
+    };
+    let span = (0.0, 1e-3);
+    let mut whole = AsymmetricSystem::new(&p, modes.clone()).unwrap();
+    let joint = integrate::solve(&mut whole, &p.tableau, span, &y0, &opts).unwrap();
+    let y_joint = joint.y_last().unwrap();
+    let mut steps_apart = 0;
+    for k in 0..4 {
+        let mut alone = AsymmetricSystem::apart(&p, k, modes[k]).unwrap();
+        let sol =
+            integrate::solve(&mut alone, &p.tableau, span, &apart_state(&y0, k), &opts).unwrap();
+        steps_apart += sol.n_steps;
+        let y_k = sol.y_last().unwrap();
+        let moved = |i: usize| (y_joint[13 * k + i] - y0[13 * k + i]).abs();
+        for i in 0..6 {
+            let d = (y_k[i] - y_joint[13 * k + i]).abs();
+            assert!(
+                d <= 1e-7 * moved(i) + 1e-12,
+                "petal {k} state {i}: {d:e} of {:e}",
+                moved(i)
+            );
+        }
+        assert_eq!(&y_k[13..], &y_joint[52..], "the rod with petal {k}");
+    }
+    println!("steps: whole {}, apart {steps_apart} in all", joint.n_steps);
 }

@@ -99,6 +99,20 @@ pub enum SolveError {
     Rhs { t: f64, source: RhsError },
 }
 
+impl SolveError {
+    /// Where the integration stopped (none for an input refused before it
+    /// started).
+    pub fn t(&self) -> Option<f64> {
+        match self {
+            SolveError::InvalidInput { .. } => None,
+            SolveError::StepTooSmall { t, .. }
+            | SolveError::MaxSteps { t, .. }
+            | SolveError::NonFinite { t, .. }
+            | SolveError::Rhs { t, .. } => Some(*t),
+        }
+    }
+}
+
 /// An error together with everything computed up to it.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{error}")]

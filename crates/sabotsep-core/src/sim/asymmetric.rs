@@ -755,23 +755,41 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn sample(&mut self, sys: &mut AsymmetricSystem, t: f64, y: &[f64]) -> Result<(), String> {
+    fn new(petals: usize) -> Self {
+        Self {
+            petals: vec![Vec::new(); petals],
+            rod: Vec::new(),
+            log: RunLog::default(),
+        }
+    }
+
+    /// The rows at (t, y) of the system's petals and, if `with_rod`, the rod.
+    fn sample(
+        &mut self,
+        sys: &mut AsymmetricSystem,
+        t: f64,
+        y: &[f64],
+        with_rod: bool,
+    ) -> Result<(), String> {
         let mp = sys.p.geometry.mass_properties;
         let rod_mp = sys.rod.rod.mass_properties;
         sys.with_margins(t, y)
             .map_err(|e| format!("at t = {t:.6e} s: {}", e.message))?;
         let (e, modes) = (sys.last(), &sys.modes);
-        for (k, pe) in e.petals.iter().enumerate() {
-            self.petals[k].push(Sample {
+        for (j, pe) in e.petals.iter().enumerate() {
+            self.petals[sys.ids[j]].push(Sample {
                 t,
                 state: pe.state,
-                regime: modes[k].regime,
-                on_rod: modes[k].hold != Hold::Free,
+                regime: modes[j].regime,
+                on_rod: modes[j].hold != Hold::Free,
                 load: pe.acting,
                 switch_margin: pe.loads.switch_margin,
                 pitch: petal::pitch_outward(&pe.state),
                 omega: pe.state.omega_body(&mp),
             });
+        }
+        if !with_rod {
+            return Ok(());
         }
         // The rod's row carries the resultant on it (contacts, channel,
         // held petals), force in body axes, moment about its cg.
@@ -798,13 +816,14 @@ impl Recorder {
 
 /// Absolute-error scales: each petal's as in symmetric discard; the rod's
 /// positions and velocities on the same length scale, its angular momentum
-/// on its transverse inertia (model.md §7.6).
-fn scales(p: &Problem, rod: &AsymmetricInputs) -> Vec<f64> {
+/// on its transverse inertia (model.md §7.6), for a system of `petals`
+/// petals and the rod.
+fn scales(p: &Problem, rod: &AsymmetricInputs, petals: usize) -> Vec<f64> {
     let petal = free_scales(p);
     let l = p.geometry.underside.z1 - p.geometry.underside.z0;
     let v = l / p.end_time;
     let h = rod.rod.mass_properties.iyy / p.end_time;
-    let mut s: Vec<f64> = (0..p.geometry.count).flat_map(|_| petal.clone()).collect();
+    let mut s: Vec<f64> = (0..petals).flat_map(|_| petal.clone()).collect();
     s.extend([l, l, l, v, v, v, 1.0, 1.0, 1.0, 1.0, h, h, h]);
     s
 }
@@ -893,12 +912,7 @@ fn settle(
 
 /// Run the asymmetric discard of `p`.
 pub fn run(p: &Problem) -> Outcome {
-    let n = p.geometry.count;
-    let mut rec = Recorder {
-        petals: vec![Vec::new(); n],
-        rod: Vec::new(),
-        log: RunLog::default(),
-    };
+    let mut rec = Recorder::new(p.geometry.count);
     let error = run_phases(p, &mut rec).err();
     let station = p.asymmetric.as_ref().map_or(0.0, |a| a.rod.petal_station);
     let traj = Trajectory::from_bodies(&rec.petals, &rec.rod, station, p.flow.velocity);
@@ -928,9 +942,15 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         .collect();
     let mut t = 0.0;
     settle(p, &mut modes, t, &y, &mut rec.log.events)?;
-    rec.sample(&mut AsymmetricSystem::new(p, modes.clone())?, t, &y)?;
-    let scale = scales(p, rod);
+    rec.sample(&mut AsymmetricSystem::new(p, modes.clone())?, t, &y, true)?;
+    let scale = scales(p, rod, p.geometry.count);
     while t < p.end_time {
+        if modes
+            .iter()
+            .all(|m| m.hold == Hold::Free && m.regime == Regime::FreeFlight)
+        {
+            return fly_apart(p, &modes, t, &y, rec);
+        }
         let mut sys = AsymmetricSystem::new(p, modes.clone())?;
         let mut opts = p.options.clone();
         opts.t_eval = Some(outputs_after(p, t));
@@ -948,7 +968,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         };
         rec.log.absorb(&sol, regime, on_rod);
         for (i, &ti) in sol.t.iter().enumerate() {
-            rec.sample(&mut sys, ti, sol.y_at(i))?;
+            rec.sample(&mut sys, ti, sol.y_at(i), true)?;
         }
         if let Some(msg) = failure {
             return Err(format!("asymmetric discard: {msg}"));
@@ -965,7 +985,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         if matches!(kind, Kind::Pressed | Kind::RodContact) {
             // The run ends here: its last output is the stop, whatever the
             // output times (model.md §12).
-            rec.sample(&mut sys, t, &y)?;
+            rec.sample(&mut sys, t, &y, true)?;
         }
         match kind {
             Kind::Pressed => {
@@ -973,12 +993,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
                     "at t = {t:.6e} s the front of {body} turned onto the rod"
                 ))
             }
-            Kind::RodContact => {
-                return Err(format!(
-                    "at t = {t:.6e} s (x = {:.4} m) {body} struck the rod",
-                    t * p.flow.velocity
-                ))
-            }
+            Kind::RodContact => return Err(struck(p, t, k)),
             _ => {}
         }
         // The petals whose function of the same kind is at its threshold in
@@ -1026,7 +1041,135 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
         }
         let o = p.geometry.count * m;
         renormalise(AttitudeForm::Quaternion, &mut y[o..o + 13]).map_err(|e| e.to_string())?;
-        rec.sample(&mut AsymmetricSystem::new(p, modes.clone())?, t, &y)?;
+        rec.sample(&mut AsymmetricSystem::new(p, modes.clone())?, t, &y, true)?;
     }
     Ok(())
+}
+
+fn struck(p: &Problem, t: f64, k: usize) -> String {
+    format!(
+        "at t = {t:.6e} s (x = {:.4} m) petal{} struck the rod",
+        t * p.flow.velocity,
+        k + 1
+    )
+}
+
+/// One petal's flight apart with the rod (model.md §7.6.8): its rows (and
+/// the rod's), its solve's counts, and where it stopped before its end, if
+/// it did, and why.
+struct Flight {
+    rows: Recorder,
+    stop: Option<Stop>,
+}
+
+#[derive(Debug, Clone)]
+struct Stop {
+    t: f64,
+    why: String,
+    /// A strike ends the run with a row of every body there; a failed
+    /// integration with the rows before it.
+    struck: bool,
+}
+
+/// Petal `k` in `mode` flown with the rod alone from (t0, y), the whole
+/// system's state, to `end`: its last row at `end` when that is before the
+/// problem's end. A strike on the rod stops it with a row there; a failed
+/// integration keeps the rows before it.
+fn fly(
+    p: &Problem,
+    k: usize,
+    mode: PetalMode,
+    t0: f64,
+    y: &[f64],
+    end: f64,
+) -> Result<Flight, String> {
+    let rod = p.asymmetric.as_ref().expect("asymmetric problem");
+    let (n, m) = (p.geometry.count, p.attitude.state_len());
+    let mut y_k = y[k * m..(k + 1) * m].to_vec();
+    y_k.extend_from_slice(&y[n * m..n * m + 13]);
+    let mut sys = AsymmetricSystem::apart(p, k, mode)?;
+    let mut opts = p.options.clone();
+    let mut times = outputs_after(p, t0);
+    if end < p.end_time {
+        times.retain(|&t| t < end);
+        times.push(end);
+    }
+    opts.t_eval = Some(times);
+    let scale = scales(p, rod, 1);
+    opts.atol = integrate::Atol::PerComponent(scale.iter().map(|s| s * p.atol).collect());
+    let (sol, failure) = match integrate::solve(&mut sys, &p.tableau, (t0, end), &y_k, &opts) {
+        Ok(s) => (s, None),
+        Err(f) => (f.partial.clone(), Some((f.error.t(), f.error.to_string()))),
+    };
+    let mut rows = Recorder::new(n);
+    rows.log.absorb(&sol, Regime::FreeFlight, false);
+    for (i, &ti) in sol.t.iter().enumerate() {
+        rows.sample(&mut sys, ti, sol.y_at(i), true)?;
+    }
+    let stop = match (failure, sol.status) {
+        (Some((t, msg)), _) => Some(Stop {
+            t: t.unwrap_or(t0),
+            why: format!("asymmetric discard: {msg}"),
+            struck: false,
+        }),
+        (None, Status::Terminated { event }) => {
+            let hit = sol.events.last().expect("a terminal event is recorded");
+            debug_assert!(sys.owners[event].1 == Kind::RodContact);
+            rows.sample(&mut sys, hit.t, &hit.y, true)?;
+            Some(Stop {
+                t: hit.t,
+                why: struck(p, hit.t, k),
+                struck: true,
+            })
+        }
+        (None, Status::Finished) => None,
+    };
+    Ok(Flight { rows, stop })
+}
+
+/// Every petal free of the rod and in free flight: nothing couples the
+/// bodies any more (no contact, no channel; the rod carries no load), so
+/// each petal flies with the rod alone, on its own steps, and one petal's
+/// switches no longer cut the others' (model.md §7.6.8). The rod's rows are
+/// the first petal's flight's. A stop of one flight (a strike, a failure)
+/// ends every body's run there.
+fn fly_apart(
+    p: &Problem,
+    modes: &[PetalMode],
+    t0: f64,
+    y: &[f64],
+    rec: &mut Recorder,
+) -> Result<(), String> {
+    let flights = (0..modes.len())
+        .map(|k| fly(p, k, modes[k], t0, y, p.end_time))
+        .collect::<Result<Vec<_>, _>>()?;
+    let first_stop = flights
+        .iter()
+        .filter_map(|f| f.stop.clone())
+        .min_by(|a, b| a.t.total_cmp(&b.t));
+    let mut flights = match &first_stop {
+        // The others are flown again to a strike, to end there with it.
+        Some(stop) if stop.struck => flights
+            .into_iter()
+            .enumerate()
+            .map(|(k, f)| match &f.stop {
+                Some(own) if own.t <= stop.t => Ok(f),
+                _ => fly(p, k, modes[k], t0, y, stop.t),
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        _ => flights,
+    };
+    for (k, f) in flights.iter_mut().enumerate() {
+        if let Some(stop) = first_stop.as_ref().filter(|s| !s.struck) {
+            // A failure: the rows before it.
+            f.rows.petals[k].retain(|s| s.t < stop.t);
+            f.rows.rod.retain(|s| s.t < stop.t);
+        }
+        rec.petals[k].append(&mut f.rows.petals[k]);
+        if k == 0 {
+            rec.rod.append(&mut f.rows.rod);
+        }
+        rec.log.merge(std::mem::take(&mut f.rows.log));
+    }
+    first_stop.map_or(Ok(()), |stop| Err(stop.why))
 }

@@ -78,6 +78,18 @@ pub struct RunLog {
 }
 
 impl RunLog {
+    /// Add another log of the same run (a petal's flight apart, model.md
+    /// §7.6.8): its steps, events and counts.
+    pub fn merge(&mut self, other: RunLog) {
+        self.steps.extend(other.steps);
+        self.events.extend(other.events);
+        self.n_steps += other.n_steps;
+        self.n_rejected += other.n_rejected;
+        self.n_cut += other.n_cut;
+        self.n_fevals += other.n_fevals;
+        self.n_branch_evals += other.n_branch_evals;
+    }
+
     /// Add one phase's step attempts and counts; its events are named by the
     /// caller, who knows the phase's event list.
     pub fn absorb(&mut self, sol: &Solution, regime: Regime, on_rod: bool) {
