@@ -166,6 +166,8 @@ fn solve_increasing(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64) -> f64 {
 fn solve_increasing_from(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64, start: f64) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
     let mut x = start.clamp(lo, hi);
+    // The previous iteration's Newton step, if it was one.
+    let mut last_step: Option<f64> = None;
     for _ in 0..200 {
         let (v, slope) = f(x);
         if v == 0.0 {
@@ -177,17 +179,20 @@ fn solve_increasing_from(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64, start:
             hi = x;
         }
         let newton = x - v / slope;
-        // Converged: the Newton step is at rounding level. (Tested before
+        let step = (newton - x).abs();
+        let rounding = 2.0 * f64::EPSILON * x.abs();
+        // Converged: the Newton step is at rounding level, or quadratic
+        // convergence (error after a step δₙ ≈ C δₙ², C ≈ δₙ/δₙ₋₁²) puts
+        // the next iterate's error there (model.md §2.5). (Tested before
         // the bracket, which a step rounding to x itself would fail, sending
         // a converged iterate back to bisection.)
-        if slope > 0.0 && (newton - x).abs() <= 2.0 * f64::EPSILON * x.abs() {
+        let predicted = last_step.map_or(f64::INFINITY, |d| step * step * step / (d * d));
+        if slope > 0.0 && (step <= rounding || (step < 1e-6 * x.abs() && predicted <= rounding)) {
             return newton;
         }
-        let next = if slope > 0.0 && newton > lo && newton < hi {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
+        let is_newton = slope > 0.0 && newton > lo && newton < hi;
+        last_step = is_newton.then_some(step);
+        let next = if is_newton { newton } else { 0.5 * (lo + hi) };
         let tol = 2.0 * f64::EPSILON * next.abs();
         if (next - x).abs() <= tol || hi - lo <= tol {
             return next;
@@ -566,11 +571,17 @@ pub fn prandtl_meyer_max(gamma: f64) -> Result<f64, GasError> {
 }
 
 /// ν(a) with a = atan √(M²−1) = π/2 − μ: ν = k atan(tan a / k) − a, k = √((γ+1)/(γ−1)).
-fn prandtl_meyer_of_angle(a: f64, k: f64) -> f64 {
+/// ν(a) = k atan(tan a / k) − a and dν/da = (k² − 1) tan²a/(k² + tan²a),
+/// both from tan a (model.md §2.5).
+fn prandtl_meyer_of_angle(a: f64, k: f64) -> (f64, f64) {
     if a >= FRAC_PI_2 {
-        return FRAC_PI_2 * (k - 1.0);
+        return (FRAC_PI_2 * (k - 1.0), k * k - 1.0);
     }
-    k * (a.tan() / k).atan() - a
+    let t = a.tan();
+    (
+        k * (t / k).atan() - a,
+        (k * k - 1.0) * t * t / (k * k + t * t),
+    )
 }
 
 /// Prandtl–Meyer function ν(M), M >= 1, ν(1) = 0.
@@ -594,9 +605,8 @@ pub fn mach_from_prandtl_meyer(nu: f64, gamma: f64) -> Result<f64, GasError> {
     let start = (1.0 / hall_mach(nu / nu_max)).acos();
     let a = solve_increasing_from(
         |a| {
-            let (s, c) = a.sin_cos();
-            let slope = (k * k - 1.0) * s * s / (k * k * c * c + s * s);
-            (prandtl_meyer_of_angle(a, k) - nu, slope)
+            let (v, slope) = prandtl_meyer_of_angle(a, k);
+            (v - nu, slope)
         },
         0.0,
         FRAC_PI_2,
@@ -624,6 +634,36 @@ mod tests {
     use super::*;
 
     #[test]
+    fn from_halls_start_the_inverse_stops_once_quadratic_convergence_reaches_rounding() {
+        // model.md §2.5: from Hall's 0.06 % the iteration stops after 2
+        // evaluations over 1 < M < 20 (waiting for a step at rounding level
+        // took up to 6), with ν's residual at rounding.
+        let g = 1.4;
+        let k = 6f64.sqrt();
+        let nu_max = prandtl_meyer_max(g).unwrap();
+        let mut most = 0;
+        for i in 1..400 {
+            let mach = 1.0 + 19.0 * f64::from(i) / 400.0;
+            let nu = prandtl_meyer(mach, g).unwrap();
+            let calls = std::cell::Cell::new(0);
+            let f = |a: f64| {
+                calls.set(calls.get() + 1);
+                let (v, slope) = prandtl_meyer_of_angle(a, k);
+                (v - nu, slope)
+            };
+            let start = (1.0 / hall_mach(nu / nu_max)).acos();
+            let a = solve_increasing_from(f, 0.0, FRAC_PI_2, start);
+            let residual = (prandtl_meyer_of_angle(a, k).0 - nu).abs();
+            assert!(
+                residual <= 4.0 * f64::EPSILON * nu.max(1.0),
+                "M = {mach}: ν off by {residual:e}"
+            );
+            most = most.max(calls.get());
+        }
+        assert!(most <= 3, "{most} evaluations");
+    }
+
+    #[test]
     fn halls_start_is_within_its_published_accuracy() {
         // Against the forward function, for γ = 1.4 over 1 < M < 21: the
         // 0.05 % Hall states (model.md §2.5), here 5.5e-4 at worst.
@@ -648,13 +688,12 @@ mod tests {
             let calls = std::cell::Cell::new(0);
             let f = |a: f64| {
                 calls.set(calls.get() + 1);
-                let (s, c) = a.sin_cos();
-                let slope = (k * k - 1.0) * s * s / (k * k * c * c + s * s);
-                (prandtl_meyer_of_angle(a, k) - nu, slope)
+                let (v, slope) = prandtl_meyer_of_angle(a, k);
+                (v - nu, slope)
             };
             let a = solve_increasing(f, 0.0, FRAC_PI_2);
             assert!(
-                (prandtl_meyer_of_angle(a, k) - nu).abs() < 1e-14,
+                (prandtl_meyer_of_angle(a, k).0 - nu).abs() < 1e-14,
                 "ν = {nu}"
             );
             assert!(calls.get() <= 20, "ν = {nu}: {} evaluations", calls.get());
