@@ -24,6 +24,11 @@ const LOCATE_FRACTION: f64 = 1e-12;
 /// this fraction errs as much as a jump located to `LOCATE_FRACTION`.
 const KINK_FRACTION: f64 = 1e-6;
 
+/// The location tolerance of a switch on the step (t, signed hs).
+fn locate_tol(t: f64, hs: f64) -> f64 {
+    LOCATE_FRACTION * hs.abs() + 16.0 * f64::EPSILON * t.abs()
+}
+
 /// What to do with a step that passed its error test.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Verdict {
@@ -98,10 +103,36 @@ impl BranchWatch {
         sys.branch(t, y, part).unwrap_or(u64::MAX)
     }
 
-    /// The verdict on a step that passed its error test, its dense output
-    /// formed. A change of branch between its ends is located by bisection
-    /// on the dense output, each probe evaluating only the parts that
-    /// changed. A switch the step's held stages continued across ends the
+    /// The verdict on a step that passed its error test from its ends alone,
+    /// read before the dense output's extra stages (the system's latest
+    /// evaluation is then the step's end): `None` when the branch changed
+    /// between them and the switch must be located on the dense output
+    /// (`locate`).
+    pub(crate) fn check_ends<S: OdeSystem>(&mut self, sys: &mut S, step: Step) -> Option<Verdict> {
+        if !self.active() {
+            return Some(Verdict::Take);
+        }
+        let Step { t, t_new, hs, .. } = step;
+        if let Some((before, after)) = self.cut.take() {
+            if (t_new - before).abs() <= locate_tol(t, hs) {
+                self.at_end.clone_from(&self.past);
+                return Some(Verdict::TakeAndRestartAt(after));
+            }
+        }
+        self.changed.clear();
+        for part in 0..self.at_start.len() {
+            self.at_end[part] = self.probe(sys, t_new, step.y_end, part);
+            if self.at_end[part] != self.at_start[part] {
+                self.changed.push(part);
+            }
+        }
+        self.changed.is_empty().then_some(Verdict::Take)
+    }
+
+    /// The verdict on a step whose branch changed between its ends
+    /// (`check_ends`), its dense output formed. The change is located by
+    /// bisection on the dense output, each probe evaluating only the parts
+    /// that changed. A switch the step's held stages continued across ends the
     /// step there on its dense output (`TruncateAt`); any other is cut
     /// before (`CutAt`, the step taken again shorter). A change at the end
     /// (within the location tolerance) is taken as it is, one at the start
@@ -109,39 +140,16 @@ impl BranchWatch {
     /// again: the next one starts on the branch found past the switch
     /// (chasing the switch on the shorter step's own dense output, a
     /// rounding error away, would take steps of ~1e-15 s).
-    pub(crate) fn check<S: OdeSystem>(
+    pub(crate) fn locate<S: OdeSystem>(
         &mut self,
         sys: &mut S,
         ws: &Workspace,
         step: Step,
     ) -> Verdict {
-        if !self.active() {
-            return Verdict::Take;
-        }
         let Step {
-            t,
-            t_new,
-            hs,
-            y,
-            y_end,
+            t, t_new, hs, y, ..
         } = step;
-        let tol = LOCATE_FRACTION * hs.abs() + 16.0 * f64::EPSILON * t.abs();
-        if let Some((before, after)) = self.cut.take() {
-            if (t_new - before).abs() <= tol {
-                self.at_end.clone_from(&self.past);
-                return Verdict::TakeAndRestartAt(after);
-            }
-        }
-        self.changed.clear();
-        for part in 0..self.at_start.len() {
-            self.at_end[part] = self.probe(sys, t_new, y_end, part);
-            if self.at_end[part] != self.at_start[part] {
-                self.changed.push(part);
-            }
-        }
-        if self.changed.is_empty() {
-            return Verdict::Take;
-        }
+        let tol = locate_tol(t, hs);
         self.past.clone_from(&self.at_end);
         let extended = ws.dense_is_extended(t, hs);
         // Did the step's stages hold every part past the switch on its

@@ -266,7 +266,6 @@ impl<'a> Run<'a> {
         };
         let mut verdict = Verdict::Take;
         if err <= 1.0 && self.branches.active() {
-            self.extend_dense(sys, hs)?;
             let step = Step {
                 t,
                 t_new,
@@ -274,7 +273,23 @@ impl<'a> Run<'a> {
                 y: &self.y,
                 y_end: &self.ws.y_new,
             };
-            verdict = self.branches.check(sys, &self.ws, step);
+            // The ends' branches first, while the system's latest
+            // evaluation is the step's end; the dense output only for a
+            // switch between them.
+            verdict = match self.branches.check_ends(sys, step) {
+                Some(v) => v,
+                None => {
+                    self.extend_dense(sys, hs)?;
+                    let step = Step {
+                        t,
+                        t_new,
+                        hs,
+                        y: &self.y,
+                        y_end: &self.ws.y_new,
+                    };
+                    self.branches.locate(sys, &self.ws, step)
+                }
+            };
             // A stage that left its held branch before the switch located
             // between the step's ends (or with none located) saw a switch the
             // ends cannot: the step is taken again, ending at that stage.
@@ -370,10 +385,24 @@ impl<'a> Run<'a> {
             verdict,
         } = p;
         self.sol.n_steps += 1;
-        if self.interpolates && !self.branches.active() {
+        let truncated = matches!(verdict, Verdict::TruncateAt { .. });
+        let y_end = if truncated {
+            &self.y_end
+        } else {
+            &self.ws.y_new
+        };
+        // The events' values at the end before any extra stage; the dense
+        // output only where an event's search, an output row or a restart
+        // past a switch reads it (a located switch has formed it already).
+        let crossed = self.events.at_end(sys, t_new, y_end);
+        let restarts = matches!(
+            verdict,
+            Verdict::TakeAndRestartAt(_) | Verdict::TruncateAt { .. }
+        );
+        let needs_dense = crossed || restarts || self.out.wants_inside(t_new, self.dir);
+        if self.interpolates && needs_dense && !self.ws.dense_is_extended(t, hs) {
             self.extend_dense(sys, hs)?;
         }
-        let truncated = matches!(verdict, Verdict::TruncateAt { .. });
         let step = Step {
             t,
             t_new,

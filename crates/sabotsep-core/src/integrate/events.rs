@@ -59,9 +59,25 @@ impl EventTracker {
         }
     }
 
+    /// g at the end of an accepted step, read before its dense output's
+    /// extra stages (the system's latest evaluation is then the end's).
+    /// Returns whether any event changed sign over the step (its search
+    /// needs the dense output).
+    pub(crate) fn at_end<S: OdeSystem>(&mut self, sys: &mut S, t_new: f64, y_end: &[f64]) -> bool {
+        if self.specs.is_empty() {
+            return false;
+        }
+        sys.events(t_new, y_end, &mut self.g_new);
+        self.specs
+            .iter()
+            .enumerate()
+            .any(|(i, spec)| crossed(spec.direction, self.g_old[i], self.g_new[i]))
+    }
+
     /// Locate, on the step's dense output, every event whose g changed sign
-    /// over the step; record them in the order met up to and including the
-    /// first terminal one, which is returned (index, time).
+    /// over the step (g at its end from `at_end`); record them in the order
+    /// met up to and including the first terminal one, which is returned
+    /// (index, time).
     pub(crate) fn scan<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -73,14 +89,9 @@ impl EventTracker {
             return None;
         }
         let Step {
-            t,
-            t_new,
-            hs,
-            y,
-            y_end,
+            t, t_new, hs, y, ..
         } = step;
         let (dir, h) = (hs.signum(), hs.abs());
-        sys.events(t_new, y_end, &mut self.g_new);
         let tol = 4.0 * f64::EPSILON * (t.abs() + h) + 1e-15 * h;
         let mut hits: Vec<(f64, usize)> = Vec::new();
         for (i, spec) in self.specs.iter().enumerate() {

@@ -38,6 +38,14 @@ impl<'a> Output<'a> {
         }
     }
 
+    /// Whether a requested time falls inside the step (t, t_new) of
+    /// direction `dir`: its row needs the dense output.
+    pub(crate) fn wants_inside(&self, t_new: f64, dir: f64) -> bool {
+        self.t_eval
+            .and_then(|te| te.get(self.next))
+            .is_some_and(|&tt| (t_new - tt) * dir > 0.0)
+    }
+
     /// The requested times of an accepted step up to `t_out_end` (its end, or
     /// a terminal event inside it), from the step's dense output; a time at
     /// the step's end takes the step's own value.
