@@ -19,20 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.1): revision 22a632b, the
+# The previous version (docs/performance.md §1.0.2): revision feb4e2f, the
 # last stop that landed, installed in its own environment and run by this
-# script on the machine of the figures in §1.0.1 (alternating with this
-# tree), s for 10,000 samples scaled from 1,000. That machine's core batch
-# moved by a third between runs: 89-114 s for this same tree.
+# script on the machine of the figures in §1.0.2 (alternating with this
+# tree; its median of three runs), s for 10,000 samples scaled from 1,000.
+# That machine's speed moved by a third between runs an hour apart.
 PREVIOUS = {
-    "command wall": 89.12,
-    "imports (case, study)": 0.78,
+    "command wall": 54.52,
+    "imports (case, study)": 0.57,
     "case": 0.01,
-    "draws": 0.34,
-    "problem JSON": 0.39,
-    "core batch, 2 threads": 83.57,
-    "statistics": 0.23,
-    "convergence figure": 1.96,
+    "draws": 0.18,
+    "problem JSON": 0.23,
+    "core batch, 2 threads": 51.87,
+    "statistics": 0.14,
+    "convergence figure": 1.15,
 }
 TARGET_S = 20.0
 

@@ -296,6 +296,11 @@ def test_study_rows_are_the_full_runs_summaries_at_the_stations(discard):
             assert table[name].tolist() == list(values), name
             continue
         study_values = table[name].to_numpy()
+        if name == "n_fevals":
+            # The grid's rows read the dense output, whose extra stages the
+            # station-only run forms only where it reads it (model.md §12).
+            assert (study_values <= values).all() and (study_values > 0).all(), name
+            continue
         if "@" not in name:
             assert np.array_equal(study_values, values, equal_nan=True), name
             continue

@@ -187,7 +187,7 @@ def test_a_patched_problems_json_is_the_patched_problem_encoded_whole():
 
 
 def test_station_only_batch_columns_are_the_full_batchs_at_the_stations():
-    # Same steps, so the events and counts agree exactly; the stations are read
+    # Same steps, so the events and step counts agree exactly; the stations are read
     # from the dense output instead of between 10 µs grid rows (core
     # BatchOptions::stations_only, tested against the grid in batch_runs.rs).
     from sabotsep import _core
@@ -196,7 +196,10 @@ def test_station_only_batch_columns_are_the_full_batchs_at_the_stations():
     full = _core.simulate_batch([problem], [1.0, 3.0], 1)
     only = _core.simulate_batch([problem], [1.0, 3.0], 1, stations_only=True)
     assert set(full) - set(only) == {"min_clearance_m"}
-    for name in ("n_steps", "n_fevals", "free_flight_first_t_s", "end_t_s"):
+    for name in ("n_steps", "free_flight_first_t_s", "end_t_s"):
         assert np.array_equal(full[name], only[name]), name
+    # The grid's rows read the dense output's extra stages, which a
+    # station-only run forms only where it reads them (model.md §12).
+    assert 0 < only["n_fevals"][0] <= full["n_fevals"][0]
     for name in ("dr_max_m@3m", "alpha_max_deg@1m"):
         assert only[name][0] == pytest.approx(full[name][0], rel=2e-4)

@@ -167,10 +167,10 @@ fn station_only_runs_report_the_full_runs_stations_without_the_grid() {
     for (f, o) in full.iter().zip(&only) {
         assert_eq!(f.error, None);
         assert_eq!(o.error, None);
-        assert_eq!(
-            (f.n_steps, f.n_rejected, f.n_fevals),
-            (o.n_steps, o.n_rejected, o.n_fevals)
-        );
+        assert_eq!((f.n_steps, f.n_rejected), (o.n_steps, o.n_rejected));
+        // The grid's rows read the dense output's extra stages, which a
+        // station-only run forms only where it reads them (model.md §12).
+        assert!(o.n_fevals <= f.n_fevals);
         assert!(format!("{:?}", f.events) == format!("{:?}", o.events));
         assert!(format!("{:?}", f.petals) == format!("{:?}", o.petals));
         assert!(format!("{:?}", f.finals) == format!("{:?}", o.finals));

@@ -12,16 +12,19 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 
 from sabotsep.study.executors import Columns, ThreadExecutor
 from sabotsep.study.paths import CasePatcher, StudyError
-from sabotsep.study.store import ChunkStore, MemoryStore
+from sabotsep.study.store import TEXT_COLUMNS, ChunkStore, MemoryStore
 
 DEFAULT_STATIONS_M = (1.0, 2.0, 4.0)
 DEFAULT_CHUNK = 64
 # The error kind of a row the case layer refused (the core's kinds are the
 # others: invalid_field, flow_model, run, ...).
 ROW_REFUSED = "case_refused"
+# The core's counts, stored as integers.
+COUNT_COLUMNS = ("n_steps", "n_rejected", "n_cut", "n_fevals", "n_branch_evals")
 
 
 class StudyInterrupted(RuntimeError):
@@ -75,26 +78,28 @@ class Study:
                 out.append("{}")
         return out
 
-    def frame(self, cid: int, columns: Columns) -> pd.DataFrame:
+    def table(self, cid: int, columns: Columns) -> pa.Table:
+        """One chunk's rows: the run number, the drawn inputs and the core's
+        columns, as the Arrow table that is written and kept (pandas once,
+        for the whole study: store.assemble). Each failure's kind
+        (docs/study.md): the core's error kind, or ROW_REFUSED for a row the
+        case layer refused before the core."""
         runs = list(self.chunk_rows(cid))
         data: dict[str, Any] = {"run": np.array(runs, dtype=np.int64)}
         for path in self.inputs:
             data[path] = np.array([self.rows[i][path] for i in runs], dtype=float)
         for name, values in columns.items():
-            data[name] = values
-        frame = pd.DataFrame(data)
-        for name in ("n_steps", "n_rejected", "n_cut", "n_fevals", "n_branch_evals"):
-            if name in frame:
-                frame[name] = frame[name].astype(np.int64)
-        for j, i in enumerate(runs):
-            if i in self.row_errors:
-                frame.loc[j, "error"] = self.row_errors[i]
-                frame.loc[j, "error_kind"] = ROW_REFUSED
-        # Each failure's kind (docs/study.md): the core's error kind, or
-        # ROW_REFUSED for a row the case layer refused before the core.
-        for name in ("error", "error_kind"):
-            frame[name] = frame[name].astype(object).where(frame[name].notna(), None)
-        return frame
+            if name in TEXT_COLUMNS:
+                text = list(values)
+                for j, i in enumerate(runs):
+                    if i in self.row_errors:
+                        text[j] = self.row_errors[i] if name == "error" else ROW_REFUSED
+                data[name] = pa.array(text, type=pa.string())
+            elif name in COUNT_COLUMNS:
+                data[name] = np.asarray(values, dtype=np.int64)
+            else:
+                data[name] = values
+        return pa.table(data)
 
 
 def run_study(
@@ -130,12 +135,12 @@ def run_study(
 
     def on_done(cid: int, columns: Columns) -> None:
         nonlocal written, failed
-        frame = study.frame(cid, columns)
-        store.write(cid, frame)
+        table = study.table(cid, columns)
+        store.write(cid, table)
         written += 1
-        failed += int(frame["error"].notna().sum())
+        failed += table.num_rows - table.column("error").null_count
         bar.set_postfix(failed=failed, refresh=False)
-        bar.update(len(frame))
+        bar.update(table.num_rows)
         if stop_after_chunks is not None and written >= stop_after_chunks:
             raise StudyInterrupted(f"stopped after {written} chunks")
 

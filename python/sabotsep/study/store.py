@@ -10,6 +10,8 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from sabotsep.files import COMMAND_LINE, FolderOptions, replacing, write_text
 from sabotsep.study.paths import StudyError
@@ -55,7 +57,7 @@ class ChunkStore:
             write_definition(self.dir, canon)
         self.chunks.mkdir(parents=True, exist_ok=True)
         # the chunks written by this process, kept so the table need not be read back
-        self._written: dict[int, pd.DataFrame] = {}
+        self._written: dict[int, pa.Table] = {}
 
     def _path(self, cid: int) -> Path:
         return self.chunks / f"chunk-{cid:06d}.parquet"
@@ -63,34 +65,48 @@ class ChunkStore:
     def done(self) -> set[int]:
         return {int(p.stem.split("-")[1]) for p in self.chunks.glob("chunk-*.parquet")}
 
-    def write(self, cid: int, frame: pd.DataFrame) -> None:
+    def write(self, cid: int, table: pa.Table) -> None:
         with replacing(self._path(cid)) as tmp:
-            frame.to_parquet(tmp, index=False)
-        self._written[cid] = frame
+            pq.write_table(table, tmp)
+        self._written[cid] = table
 
-    def _chunk(self, cid: int) -> pd.DataFrame:
+    def _chunk(self, cid: int) -> pa.Table:
         written = self._written.get(cid)
-        return written if written is not None else pd.read_parquet(self._path(cid))
+        return written if written is not None else pq.read_table(self._path(cid))
 
     def assemble(self) -> pd.DataFrame:
-        parts = [self._chunk(c) for c in sorted(self.done())]
-        frame = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
-        return frame.sort_values("run").reset_index(drop=True) if "run" in frame else frame
+        return assemble([self._chunk(c) for c in sorted(self.done())])
 
 
 class MemoryStore:
     """The chunks of a study kept in memory, as ChunkStore keeps them on disk."""
 
     def __init__(self) -> None:
-        self.frames: dict[int, pd.DataFrame] = {}
+        self.tables: dict[int, pa.Table] = {}
 
     def done(self) -> set[int]:
-        return set(self.frames)
+        return set(self.tables)
 
-    def write(self, cid: int, frame: pd.DataFrame) -> None:
-        self.frames[cid] = frame
+    def write(self, cid: int, table: pa.Table) -> None:
+        self.tables[cid] = table
 
     def assemble(self) -> pd.DataFrame:
-        parts = [self.frames[c] for c in sorted(self.frames)]
-        frame = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
-        return frame.sort_values("run").reset_index(drop=True) if "run" in frame else frame
+        return assemble([self.tables[c] for c in sorted(self.tables)])
+
+
+# The text columns: a failure's message and kind, None where the run succeeded.
+TEXT_COLUMNS = ("error", "error_kind")
+
+
+def assemble(chunks: list[pa.Table]) -> pd.DataFrame:
+    """The study's table from its chunks' (Arrow tables, as written): one
+    conversion to pandas for the whole study, rows in run order, the text
+    columns as objects with None where a run succeeded (docs/study.md). A
+    chunk whose text columns are all empty may have stored them untyped."""
+    if not chunks:
+        return pd.DataFrame()
+    frame = pa.concat_tables(chunks, promote_options="default").to_pandas()
+    for name in TEXT_COLUMNS:
+        if name in frame:
+            frame[name] = frame[name].astype(object).where(frame[name].notna(), None)
+    return frame.sort_values("run").reset_index(drop=True) if "run" in frame else frame
