@@ -14,7 +14,9 @@ use sabotsep_core::models::{
     Attitude, Choice, Contact, Controller, Discard, Preset, Propagate, ReferencePressure,
     ScoopLoading,
 };
-use sabotsep_core::sim::asymmetric::{initial_state, AsymmetricSystem, Hold, PetalMode};
+use sabotsep_core::sim::asymmetric::{
+    initial_state, run_apart_from, AsymmetricSystem, Hold, PetalMode,
+};
 use sabotsep_core::sim::spec::*;
 use sabotsep_core::sim::summary::{summarise, RodSummary};
 use sabotsep_core::sim::trajectory::rest_to_inertial;
@@ -759,4 +761,38 @@ fn flying_apart_gives_the_whole_systems_motion() {
         assert_eq!(&y_k[13..], &y_joint[52..], "the rod with petal {k}");
     }
     println!("steps: whole {}, apart {steps_apart} in all", joint.n_steps);
+}
+
+#[test]
+fn a_petal_that_strikes_the_rod_flying_apart_ends_every_bodys_run_there() {
+    // model.md §7.6.8: petal 2 half a millimetre off the rod moving in at
+    // 5 m/s strikes it; the others, flown on their own steps, are flown
+    // again to the strike and end there, as a shared integration would.
+    let (p, modes, mut y) = flying_free();
+    y[13 + 1] -= 0.5e-3;
+    y[13 + 4] -= 10.0;
+    let out = run_apart_from(&p, &modes, 0.0, &y);
+    let error = out.error.expect("a strike");
+    assert!(error.contains("petal2 struck the rod"), "{error}");
+    let tr = &out.trajectory;
+    let t = tr.column("t_s").unwrap();
+    let last = |body: &str| {
+        (0..t.len())
+            .filter(|&i| tr.body_of(i) == body)
+            .map(|i| t[i])
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let t_strike = last("petal2");
+    assert!(
+        t_strike > 2e-5 && t_strike < 2e-4,
+        "strike at {t_strike:e} s"
+    );
+    for body in ["petal1", "petal3", "petal4", "rod"] {
+        assert_eq!(last(body), t_strike, "{body}");
+    }
+    // Refused unless every petal flies free.
+    let mut held = modes.clone();
+    held[0] = mode(Regime::Interaction, Hold::OnRod);
+    let refused = run_apart_from(&p, &held, 0.0, &y).error.expect("refused");
+    assert!(refused.contains("free flight off the rod"), "{refused}");
 }

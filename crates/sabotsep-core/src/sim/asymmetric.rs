@@ -914,6 +914,28 @@ fn settle(
 pub fn run(p: &Problem) -> Outcome {
     let mut rec = Recorder::new(p.geometry.count);
     let error = run_phases(p, &mut rec).err();
+    outcome(p, rec, error)
+}
+
+/// The rest of an asymmetric run from (t0, y) once every petal flies free
+/// (model.md §7.6.8), as `run` goes on from there: each petal apart with
+/// the rod. Refused unless every mode is free flight off the rod.
+pub fn run_apart_from(p: &Problem, modes: &[PetalMode], t0: f64, y: &[f64]) -> Outcome {
+    let mut rec = Recorder::new(p.geometry.count);
+    let free = |m: &PetalMode| m.hold == Hold::Free && m.regime == Regime::FreeFlight;
+    let error = if modes.len() != p.geometry.count || !modes.iter().all(free) {
+        Some(format!(
+            "{} petal modes for {} petals: flying apart needs every petal in free flight off the rod",
+            modes.len(),
+            p.geometry.count
+        ))
+    } else {
+        fly_apart(p, modes, t0, y, &mut rec).err()
+    };
+    outcome(p, rec, error)
+}
+
+fn outcome(p: &Problem, rec: Recorder, error: Option<String>) -> Outcome {
     let station = p.asymmetric.as_ref().map_or(0.0, |a| a.rod.petal_station);
     let traj = Trajectory::from_bodies(&rec.petals, &rec.rod, station, p.flow.velocity);
     Outcome {
