@@ -448,6 +448,11 @@ impl<'a> AsymmetricSystem<'a> {
         switch_margin(self.p, &s, &loads.acting)
     }
 
+    /// The release event's function of carried petal `k`: t − its delay.
+    fn release_function(&self, t: f64, k: usize) -> f64 {
+        t - self.rod.release_delays[self.ids[k]]
+    }
+
     /// The latest evaluation (after a successful `evaluate`).
     fn last(&self) -> &Eval {
         &self.cache.as_ref().expect("evaluated").2
@@ -717,7 +722,7 @@ impl OdeSystem for AsymmetricSystem<'_> {
     fn event(&mut self, t: f64, y: &[f64], i: usize, g: &mut [f64]) -> f64 {
         let (k, kind) = self.owners[i];
         match kind {
-            Kind::Release => t - self.rod.release_delays[self.ids[k]],
+            Kind::Release => self.release_function(t, k),
             Kind::FreeFlight => self.margin_alone(y, k).unwrap_or(f64::NAN),
             Kind::LiftOff | Kind::HingeReleased => {
                 self.evaluate(t, y).map_or(f64::NAN, |e| e.petals[k].hold)
@@ -732,11 +737,10 @@ impl OdeSystem for AsymmetricSystem<'_> {
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let ok = self.with_margins(t, y).is_ok();
         let e = ok.then(|| self.last());
-        let delays = &self.rod.release_delays;
         for (gi, &(k, kind)) in g.iter_mut().zip(&self.owners) {
             *gi = match (e, kind) {
                 (None, _) => f64::NAN,
-                (_, Kind::Release) => t - delays[self.ids[k]],
+                (_, Kind::Release) => self.release_function(t, k),
                 (Some(e), Kind::FreeFlight) => e.petals[k].loads.switch_margin,
                 (Some(e), Kind::LiftOff | Kind::HingeReleased) => e.petals[k].hold,
                 (Some(e), Kind::Pressed) => e.petals[k].front_gap + START_SLACK,
@@ -1095,8 +1099,9 @@ struct Stop {
 
 /// Petal `k` in `mode` flown with the rod alone from (t0, y), the whole
 /// system's state, to `end`: its last row at `end` when that is before the
-/// problem's end. A strike on the rod stops it with a row there; a failed
-/// integration keeps the rows before it.
+/// problem's end; the rod's rows with the first petal's. A strike on the
+/// rod stops it with a row there; a failed integration keeps the rows
+/// before it.
 fn fly(
     p: &Problem,
     k: usize,
@@ -1123,10 +1128,12 @@ fn fly(
         Ok(s) => (s, None),
         Err(f) => (f.partial.clone(), Some((f.error.t(), f.error.to_string()))),
     };
+    // The rod's rows come from the first petal's flight.
+    let with_rod = k == 0;
     let mut rows = Recorder::new(n);
     rows.log.absorb(&sol, Regime::FreeFlight, false);
     for (i, &ti) in sol.t.iter().enumerate() {
-        rows.sample(&mut sys, ti, sol.y_at(i), true)?;
+        rows.sample(&mut sys, ti, sol.y_at(i), with_rod)?;
     }
     let stop = match (failure, sol.status) {
         (Some((t, msg)), _) => Some(Stop {
@@ -1137,7 +1144,7 @@ fn fly(
         (None, Status::Terminated { event }) => {
             let hit = sol.events.last().expect("a terminal event is recorded");
             debug_assert!(sys.owners[event].1 == Kind::RodContact);
-            rows.sample(&mut sys, hit.t, &hit.y, true)?;
+            rows.sample(&mut sys, hit.t, &hit.y, with_rod)?;
             Some(Stop {
                 t: hit.t,
                 why: struck(p, hit.t, k),
@@ -1188,9 +1195,7 @@ fn fly_apart(
             f.rows.rod.retain(|s| s.t < stop.t);
         }
         rec.petals[k].append(&mut f.rows.petals[k]);
-        if k == 0 {
-            rec.rod.append(&mut f.rows.rod);
-        }
+        rec.rod.append(&mut f.rows.rod);
         rec.log.merge(std::mem::take(&mut f.rows.log));
     }
     first_stop.map_or(Ok(()), |stop| Err(stop.why))
