@@ -21,18 +21,19 @@ from pathlib import Path
 
 # The previous version (docs/performance.md §1.0.2): revision feb4e2f, the
 # last stop that landed, installed in its own environment and run by this
-# script on the machine of the figures in §1.0.2 (alternating with this
-# tree; the median of its five runs), s for 10,000 samples scaled from 1,000.
-# That machine's speed moved by a third between runs an hour apart.
+# script on the machine of the figures in §1.0.2, alternating with this
+# tree: the wall and core batch of its median run of the final set, the
+# small phases from a run of an earlier set. s for 10,000 samples scaled
+# from 1,000. That machine's speed moved by a third within the session.
 PREVIOUS = {
-    "command wall": 45.85,
-    "imports (case, study)": 0.55,
-    "case": 0.00,
-    "draws": 0.17,
-    "problem JSON": 0.22,
-    "core batch, 2 threads": 42.26,
-    "statistics": 0.09,
-    "convergence figure": 0.85,
+    "command wall": 54.89,
+    "imports (case, study)": 0.57,
+    "case": 0.01,
+    "draws": 0.18,
+    "problem JSON": 0.23,
+    "core batch, 2 threads": 53.43,
+    "statistics": 0.14,
+    "convergence figure": 1.15,
 }
 TARGET_S = 20.0
 

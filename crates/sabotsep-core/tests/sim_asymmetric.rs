@@ -796,3 +796,17 @@ fn a_petal_that_strikes_the_rod_flying_apart_ends_every_bodys_run_there() {
     let refused = run_apart_from(&p, &held, 0.0, &y).error.expect("refused");
     assert!(refused.contains("free flight off the rod"), "{refused}");
 }
+
+#[test]
+fn an_hvp_015_monte_carlo_sample_runs_to_its_end() {
+    // One of the default Monte Carlo draws of hvp_015 (release delays of
+    // 0–10 µs, petal 1 turning at 36 rad/s), as the case layer writes it.
+    // Capping the step after a truncated one at that step's attempt held
+    // a run of tiny attempts at a switch 2–4 µs in: 100,000 cut steps and
+    // no end, in 141 of 300 such samples (docs/performance.md §1.0.2).
+    let text = include_str!("data/hvp_015_asymmetric_sample.json");
+    let out = sabotsep_core::sim::simulate_json(text).unwrap();
+    assert_eq!(out.error, None);
+    let tr = &out.trajectory;
+    assert!(tr.n_steps < 500, "{} steps, {} cut", tr.n_steps, tr.n_cut);
+}

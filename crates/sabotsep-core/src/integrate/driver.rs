@@ -456,13 +456,8 @@ impl<'a> Run<'a> {
                 self.h = h_next.max(self.h_resume);
                 Some(t_past)
             }
-            // The truncated step's size passed on the old piece, its error
-            // estimate measured the old formulas continued past the switch:
-            // no ground for growing on the new piece (model.md §3.9).
-            Verdict::TruncateAt { restart, .. } => {
-                self.h = h_next.min(hs.abs());
-                Some(restart)
-            }
+            // The truncated step's own size passed on the old piece.
+            Verdict::TruncateAt { restart, .. } => Some(restart),
             Verdict::Take | Verdict::CutAt(_) => None,
         };
         if let Some(t_past) = restart {
