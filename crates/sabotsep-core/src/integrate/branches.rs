@@ -150,7 +150,6 @@ impl BranchWatch {
             t, t_new, hs, y, ..
         } = step;
         let tol = locate_tol(t, hs);
-        self.past.clone_from(&self.at_end);
         let extended = ws.dense_is_extended(t, hs);
         // Did the step's stages hold every part past the switch on its
         // start's branch across it? Then the dense output is the solution up

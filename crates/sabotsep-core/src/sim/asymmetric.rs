@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::petal;
 use super::problem::{AsymmetricInputs, Problem};
-use super::symmetric::{free_scales, outputs_after, spring_stations};
+use super::symmetric::{free_scales, options, spring_stations};
 use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
 use crate::aero::branch::{self, HeldPieces};
@@ -978,9 +978,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
             return fly_apart(p, &modes, t, &y, rec);
         }
         let mut sys = AsymmetricSystem::new(p, modes.clone())?;
-        let mut opts = p.options.clone();
-        opts.t_eval = Some(outputs_after(p, t));
-        opts.atol = integrate::Atol::PerComponent(scale.iter().map(|s| s * p.atol).collect());
+        let opts = options(p, t, &scale);
         let (sol, failure) =
             match integrate::solve(&mut sys, &p.tableau, (t, p.end_time), &y, &opts) {
                 Ok(s) => (s, None),
@@ -1115,15 +1113,11 @@ fn fly(
     let mut y_k = y[k * m..(k + 1) * m].to_vec();
     y_k.extend_from_slice(&y[n * m..n * m + 13]);
     let mut sys = AsymmetricSystem::apart(p, k, mode)?;
-    let mut opts = p.options.clone();
-    let mut times = outputs_after(p, t0);
-    if end < p.end_time {
+    let mut opts = options(p, t0, &scales(p, rod, 1));
+    if let (true, Some(times)) = (end < p.end_time, opts.t_eval.as_mut()) {
         times.retain(|&t| t < end);
         times.push(end);
     }
-    opts.t_eval = Some(times);
-    let scale = scales(p, rod, 1);
-    opts.atol = integrate::Atol::PerComponent(scale.iter().map(|s| s * p.atol).collect());
     let (sol, failure) = match integrate::solve(&mut sys, &p.tableau, (t0, end), &y_k, &opts) {
         Ok(s) => (s, None),
         Err(f) => (f.partial.clone(), Some((f.error.t(), f.error.to_string()))),

@@ -426,7 +426,9 @@ pub(super) fn outputs_after(p: &Problem, t0: f64) -> Vec<f64> {
     }
 }
 
-fn options(p: &Problem, t0: f64, scale: &[f64]) -> Options {
+/// A phase's solver options from t0: the output times after it, the
+/// absolute tolerance on each state's scale.
+pub(super) fn options(p: &Problem, t0: f64, scale: &[f64]) -> Options {
     let mut o = p.options.clone();
     o.t_eval = Some(outputs_after(p, t0));
     o.atol = integrate::Atol::PerComponent(scale.iter().map(|s| s * p.atol).collect());
