@@ -87,6 +87,32 @@ fn a_named_jump_is_stepped_to_and_not_across() {
     }
 }
 
+/// model.md §3.9: a jump is located to 10⁻³·rtol of the step (never finer
+/// than 10⁻¹²), so the state carried across the bracket on the old branch
+/// misses by at most that share of the jump (Δf = 1 here, steps ≤ 3), and a
+/// looser tolerance takes fewer probes.
+#[test]
+fn a_jump_is_located_to_a_thousandth_of_the_tolerance() {
+    let tab = builtin("dop853").unwrap();
+    let mut probes = Vec::new();
+    for tol in [1e-4, 1e-6, 1e-8, 1e-10] {
+        let mut sys = Switching {
+            jump: true,
+            named: true,
+        };
+        let sol = solve(&mut sys, &tab, (0.0, 3.0), &[0.0], &options(tol)).unwrap();
+        let error = (sol.y_last().unwrap()[0] - 4.7).abs();
+        let bound = 3.0 * (1e-3 * tol).max(1e-12) + 1e-14;
+        println!(
+            "tol {tol:e}: error {error:.1e} (bound {bound:.1e}), {} probes",
+            sol.n_branch_evals
+        );
+        assert!(error <= bound, "tol {tol:e}: error {error:e} > {bound:e}");
+        probes.push(sol.n_branch_evals);
+    }
+    assert!(probes.windows(2).all(|p| p[0] < p[1]), "{probes:?}");
+}
+
 /// Two components that switch on their own: y₀′ = max(0, sin t) (a kink at
 /// π) and y₁′ = max(0, cos t) (kinks at π/2 and 3π/2), each its own part.
 struct TwoParts;

@@ -15,18 +15,15 @@ use super::events::Step;
 use super::stepper::Workspace;
 use super::system::OdeSystem;
 
-/// Bisection stops when the bracket is this fraction of the step: a step
-/// that straddles a kink by δ errs by O(δ²·|Δf'|), one across a jump by
-/// O(δ·|Δf|).
-const LOCATE_FRACTION: f64 = 1e-12;
-/// The bracket of a switch every changed part is held across (a kink of f
-/// the step's dense output continues): its error is quadratic in δ, so
-/// this fraction errs as much as a jump located to `LOCATE_FRACTION`.
-const KINK_FRACTION: f64 = 1e-6;
-
-/// The location tolerance of a switch on the step (t, signed hs).
-fn locate_tol(t: f64, hs: f64) -> f64 {
-    LOCATE_FRACTION * hs.abs() + 16.0 * f64::EPSILON * t.abs()
+/// The fractions of the step a switch's bracket is narrowed to (model.md
+/// §3.9), for the relative tolerance `rtol`: (jump, held kink). Carried
+/// across a bracket δ on the old branch, the state errs by δ·|Δf| at a jump
+/// and ½δ²·|Δf′| at a kink, so δ/h = 10⁻³·rtol (its square root at a kink)
+/// errs by 10⁻³ of the tolerance on a step whose own change h·|Δf| is of
+/// the state's size; never finer than 10⁻¹² of the step (10⁻⁶ at a kink).
+fn locate_fractions(rtol: f64) -> (f64, f64) {
+    let jump = (1e-3 * rtol).max(1e-12);
+    (jump, jump.sqrt())
 }
 
 /// What to do with a step that passed its error test.
@@ -50,6 +47,9 @@ pub(crate) enum Verdict {
 }
 
 pub(crate) struct BranchWatch {
+    /// `locate_fractions` of the run's tolerance.
+    jump_fraction: f64,
+    kink_fraction: f64,
     /// Each part's branch at the current step's start (empty: the system
     /// has none).
     at_start: Vec<u64>,
@@ -68,7 +68,7 @@ pub(crate) struct BranchWatch {
 }
 
 impl BranchWatch {
-    pub(crate) fn start<S: OdeSystem>(sys: &mut S, t: f64, y: &[f64]) -> Self {
+    pub(crate) fn start<S: OdeSystem>(sys: &mut S, t: f64, y: &[f64], rtol: f64) -> Self {
         let parts = sys.branch_parts();
         let mut at_start = Vec::with_capacity(parts);
         for part in 0..parts {
@@ -80,7 +80,10 @@ impl BranchWatch {
                 }
             }
         }
+        let (jump_fraction, kink_fraction) = locate_fractions(rtol);
         Self {
+            jump_fraction,
+            kink_fraction,
             at_end: at_start.clone(),
             past: at_start.clone(),
             n_evals: at_start.len(),
@@ -89,6 +92,11 @@ impl BranchWatch {
             cut: None,
             y_dense: vec![0.0; y.len()],
         }
+    }
+
+    /// The location tolerance of a jump on the step (t, signed hs).
+    fn tol(&self, t: f64, hs: f64) -> f64 {
+        self.jump_fraction * hs.abs() + 16.0 * f64::EPSILON * t.abs()
     }
 
     /// Does the system have branches (so its steps need dense output)?
@@ -114,7 +122,7 @@ impl BranchWatch {
         }
         let Step { t, t_new, hs, .. } = step;
         if let Some((before, after)) = self.cut.take() {
-            if (t_new - before).abs() <= locate_tol(t, hs) {
+            if (t_new - before).abs() <= self.tol(t, hs) {
                 self.at_end.clone_from(&self.past);
                 return Some(Verdict::TakeAndRestartAt(after));
             }
@@ -149,7 +157,7 @@ impl BranchWatch {
         let Step {
             t, t_new, hs, y, ..
         } = step;
-        let tol = locate_tol(t, hs);
+        let tol = self.tol(t, hs);
         let extended = ws.dense_is_extended(t, hs);
         // Did the step's stages hold every part past the switch on its
         // start's branch across it? Then the dense output is the solution up
@@ -162,15 +170,25 @@ impl BranchWatch {
                     .filter(|&k| past[k] != at_start[k])
                     .all(|k| sys.holds_across(k, at_start[k], past[k]))
         };
-        // A kink at the end is located loosely; should the branches past it
-        // not be held across, the bracket is narrowed on to the jump's.
-        let kink_tol = KINK_FRACTION * hs.abs() + tol;
+        // The first switch is located as loosely as a kink; should the
+        // branches past it not be held across, the bracket is narrowed on to
+        // a jump's. That first switch may be a held kink even where the
+        // step's end is past switches that are not, so this is skipped only
+        // when no changed part holds any switch.
+        let kink_tol = self.kink_fraction * hs.abs() + tol;
+        // A part holds across some switch only if it holds its own branch
+        // (the system's regime; the default holds none).
+        let may_hold = extended
+            && self
+                .changed
+                .iter()
+                .any(|&k| sys.holds_across(k, self.at_start[k], self.at_start[k]));
         let mut bracket = (t, t_new);
         let mut y_dense = std::mem::take(&mut self.y_dense);
         let mut changed = std::mem::take(&mut self.changed);
         let mut past = std::mem::take(&mut self.past);
         for width in [kink_tol, tol] {
-            if width > tol && !held_across(sys, &self.at_start, &self.at_end) {
+            if width > tol && !may_hold {
                 continue;
             }
             bracket = self.bisect(sys, ws, step, bracket, width, &mut changed, &mut y_dense);

@@ -150,7 +150,7 @@ impl<'a> Run<'a> {
         );
         let mut ws = Workspace::for_tableau(tab, n, opts.propagate == Propagate::Higher);
         let mut events = EventTracker::new(sys);
-        let branches = BranchWatch::start(sys, t0, y0);
+        let branches = BranchWatch::start(sys, t0, y0, opts.rtol);
         if branches.active() {
             sys.hold_branches(Some(branches.at_start()));
         }
