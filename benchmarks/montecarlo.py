@@ -19,21 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.2): revision feb4e2f, the
+# The previous version (docs/performance.md §1.0.3): revision 7699817, the
 # last stop that landed, installed in its own environment and run by this
-# script on the machine of the figures in §1.0.2, alternating with this
-# tree: the wall and core batch of its median run of the final set, the
-# small phases from a run of an earlier set. s for 10,000 samples scaled
-# from 1,000. That machine's speed moved by a third within the session.
+# script on the machine of the figures in §1.0.3, alternating with this
+# tree: its median run of the final set of three. s for 10,000 samples
+# scaled from 1,000. The machine's speed moves by a fifth within minutes.
 PREVIOUS = {
-    "command wall": 54.89,
-    "imports (case, study)": 0.57,
+    "command wall": 38.69,
+    "imports (case, study)": 0.89,
     "case": 0.01,
-    "draws": 0.18,
-    "problem JSON": 0.23,
-    "core batch, 2 threads": 53.43,
-    "statistics": 0.14,
-    "convergence figure": 1.15,
+    "draws": 0.29,
+    "problem JSON": 0.39,
+    "core batch, 2 threads": 35.56,
+    "statistics": 0.23,
+    "convergence figure": 1.18,
 }
 TARGET_S = 20.0
 
