@@ -1,3 +1,4 @@
+import importlib.metadata
 import subprocess
 import sys
 
@@ -5,7 +6,9 @@ import sabotsep
 
 
 def test_version_matches_core():
-    assert sabotsep.__version__ == "0.1.0"
+    # sabotsep.__version__ is the core crate's (Cargo.toml); the installed
+    # distribution's is pyproject.toml's: a release bumps both.
+    assert sabotsep.__version__ == importlib.metadata.version("sabotsep")
 
 
 def test_cli_help_runs():

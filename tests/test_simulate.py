@@ -27,10 +27,36 @@ def test_a_run_reaches_the_end_with_every_body(hvp_009):
     assert petal["alpha_deg"].iloc[-1] > 1.0
 
 
-def test_symmetry_relates_the_petals(hvp_009):
-    p1, p3 = hvp_009.body("petal1"), hvp_009.body("petal3")
-    np.testing.assert_allclose(p1["r_m"], p3["r_m"], rtol=1e-12)
-    np.testing.assert_allclose(p1["Y_m"], -p3["Y_m"], atol=1e-15)
+def test_the_symmetric_discard_is_the_asymmetric_one_with_nothing_to_break_it():
+    # Two formulations (model.md §7.1, one petal on a rod held on its path;
+    # §7.6, four petals on a free rod, each integrated in its own frame and
+    # coupled through the rod's contact solve): with identical petals and
+    # the frictionless contact the four move as the one, to the tolerance
+    # (the steps differ), and alike to rounding; the rod stays on its path.
+    # A petal released 10 µs late breaks the symmetry and moves the rod.
+    over = {"models.contact": "frictionless"}
+    symmetric = sabotsep.simulate("hvp_009", over)
+    asymmetric = sabotsep.simulate("hvp_009", {**over, "simulation.discard": "asymmetric"})
+    assert symmetric.error is None and asymmetric.error is None
+    one = symmetric.body("petal1")
+    for k in range(1, 5):
+        petal = asymmetric.body(f"petal{k}")
+        assert petal["t_s"].iloc[-1] == one["t_s"].iloc[-1]
+        for column in ("r_m", "alpha_deg"):
+            assert petal[column].iloc[-1] == pytest.approx(one[column].iloc[-1], rel=1e-5)
+            first = asymmetric.body("petal1")[column].iloc[-1]
+            assert petal[column].iloc[-1] == pytest.approx(first, rel=1e-12)
+    assert asymmetric.summary["rod_jump_angle_rad"] < 1e-12
+    late = sabotsep.simulate(
+        "hvp_009",
+        {
+            **over,
+            "simulation.discard": "asymmetric",
+            "initial.release_delay": ["10 us", "0 us", "0 us", "0 us"],
+        },
+    )
+    assert late.error is None
+    assert late.summary["rod_jump_angle_rad"] > 1e-5
 
 
 def test_the_regime_switch_is_logged_and_latched(hvp_009):

@@ -4,7 +4,19 @@
 use sabotsep_core::batch::{self, BatchOptions, RunSummary};
 use sabotsep_core::sim::{self, summary};
 
-const HVP_009: &str = include_str!("batch_data/hvp_009.json");
+/// The resolved built-in case, as the case layer writes it (guarded by
+/// tests/test_fixtures.py).
+const HVP_009: &str = include_str!("data/hvp_009.json");
+
+/// hvp_009 in asymmetric discard, one petal let go 10 µs late and another
+/// pitching at 30 rad/s, so that the petals differ.
+fn asymmetric() -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(HVP_009).unwrap();
+    v["simulation"]["discard"] = "asymmetric".into();
+    v["initial"]["release_delay"] = serde_json::json!([1e-5, 0.0, 0.0, 0.0]);
+    v["initial"]["pitch_rates"] = serde_json::json!([0.0, 0.0, 30.0, 0.0]);
+    v
+}
 
 fn with_pressure(p: f64) -> String {
     let mut v: serde_json::Value = serde_json::from_str(HVP_009).unwrap();
@@ -113,11 +125,8 @@ fn bad_batch_options_are_named() {
 /// the petals differ, so first and last over the petals differ too.
 #[test]
 fn asymmetric_batch_summary_is_the_single_runs() {
-    // Run on to the deck's 2.25 ms, past every petal's free flight.
-    let mut v: serde_json::Value =
-        serde_json::from_str(include_str!("batch_data/hvp_009_asymmetric.json")).unwrap();
-    v["solver"]["end_time"] = 2.25e-3.into();
-    let text = v.to_string();
+    // The deck's 2.25 ms run past every petal's free flight.
+    let text = asymmetric().to_string();
     let opts = BatchOptions {
         stations_m: vec![2.0],
         threads: Some(2),
@@ -150,10 +159,7 @@ fn asymmetric_batch_summary_is_the_single_runs() {
 /// order in the grid spacing. Symmetric and asymmetric discard.
 #[test]
 fn station_only_runs_report_the_full_runs_stations_without_the_grid() {
-    let mut asymmetric: serde_json::Value =
-        serde_json::from_str(include_str!("batch_data/hvp_009_asymmetric.json")).unwrap();
-    asymmetric["solver"]["end_time"] = 2.25e-3.into();
-    let problems = vec![with_pressure(50662.5), asymmetric.to_string()];
+    let problems = vec![with_pressure(50662.5), asymmetric().to_string()];
     let stations = vec![3.0, 1.0, 2.5, 100.0];
     let opts = |stations_only| BatchOptions {
         stations_m: stations.clone(),

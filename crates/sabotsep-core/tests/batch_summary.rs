@@ -6,7 +6,7 @@ use sabotsep_core::sim::trajectory::{rest_to_inertial, COLUMNS};
 use sabotsep_core::sim::{Problem, ProblemSpec, Trajectory};
 
 fn problem() -> Problem {
-    let spec: ProblemSpec = serde_json::from_str(include_str!("batch_data/hvp_009.json")).unwrap();
+    let spec: ProblemSpec = serde_json::from_str(include_str!("data/hvp_009.json")).unwrap();
     Problem::from_spec(&spec).unwrap()
 }
 
