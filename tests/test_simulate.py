@@ -137,6 +137,12 @@ def test_each_core_error_kind_is_its_own_problem_error(spoil, kind, field):
     assert type(caught.value).__name__ == kind
     if field is not None:
         assert caught.value.field == field
+    # The viewer's entry point reads the same problem and refuses it alike
+    # where the petal is what is wrong.
+    if kind in ("ProblemJsonError", "PetalGeometryError"):
+        with pytest.raises(sabotsep.ProblemError) as outline:
+            sabotsep._core.petal_outline(json.dumps(problem))
+        assert type(outline.value) is type(caught.value)
 
 
 # The paper's two codes written out in full, as the case layer wrote them

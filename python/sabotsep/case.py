@@ -1076,7 +1076,7 @@ class Case(_Section):
 
     @functools.cached_property
     def _petal_geometry(self) -> dict[str, Any]:
-        return _core.petal_outline(self.core_dict()["petal"])
+        return _core.petal_outline(self.to_core_json())
 
     def computed_notes(self) -> list[str]:
         """What the core computes for this petal, one line each, in SI: the

@@ -56,7 +56,7 @@ class PetalShape:
 def petal_shape(case: Case) -> PetalShape:
     """The case's petal geometry, from the core (the same profile, φo and cg it flies)."""
     core = case.core_dict()
-    outline = _core.petal_outline(core["petal"])
+    outline = _core.petal_outline(case.to_core_json())
     return PetalShape(
         profile=np.asarray(outline["profile"], dtype=float),
         half_angle=float(outline["half_angle"]),

@@ -10,7 +10,7 @@ pub mod summary;
 pub mod symmetric;
 pub mod trajectory;
 
-use crate::geometry::{compare_mass_properties, MassComparison};
+use crate::geometry::{compare_mass_properties, MassComparison, PetalGeometry};
 
 pub use crate::models::Discard;
 pub use error::SimError;
@@ -47,6 +47,12 @@ pub fn mass_check(text: &str) -> Result<Option<MassComparison>, SimError> {
         }
         _ => Ok(None),
     }
+}
+
+/// The petal of a problem given as the case layer's JSON, as the run builds
+/// it (model.md §5): what the viewer and the case's notes draw and print.
+pub fn petal_geometry(text: &str) -> Result<PetalGeometry, SimError> {
+    Ok(PetalGeometry::new(&ProblemSpec::from_json(text)?.petal)?)
 }
 
 /// Parse, validate and run a problem given as the case layer's JSON.
