@@ -187,6 +187,7 @@ impl BranchWatch {
         let mut y_dense = std::mem::take(&mut self.y_dense);
         let mut changed = std::mem::take(&mut self.changed);
         let mut past = std::mem::take(&mut self.past);
+        let mut held = false;
         for width in [kink_tol, tol] {
             if width > tol && !may_hold {
                 continue;
@@ -202,7 +203,8 @@ impl BranchWatch {
                     past[k] = self.probe(sys, bracket.1, &y_dense, k);
                 }
             }
-            if held_across(sys, &self.at_start, &past) {
+            held = held_across(sys, &self.at_start, &past);
+            if held {
                 break;
             }
         }
@@ -215,7 +217,7 @@ impl BranchWatch {
         }
         // A switch at the step's start ends the step there, to start again
         // past it: a part held across it kept the old branch in every stage.
-        let truncate = (before - t).abs() <= tol || held_across(sys, &self.at_start, &self.past);
+        let truncate = (before - t).abs() <= tol || held;
         if truncate {
             self.at_end.clone_from(&self.past);
             return Verdict::TruncateAt {

@@ -51,6 +51,15 @@ pub struct PetalMode {
     pub hold: Hold,
 }
 
+impl PetalMode {
+    /// In free flight and off the rod: nothing couples it to the other
+    /// bodies but through the rod, which it no longer touches (model.md
+    /// §7.6.8).
+    fn flies_free(&self) -> bool {
+        self.hold == Hold::Free && self.regime == Regime::FreeFlight
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Kind {
     FreeFlight,
@@ -926,8 +935,7 @@ pub fn run(p: &Problem) -> Outcome {
 /// the rod. Refused unless every mode is free flight off the rod.
 pub fn run_apart_from(p: &Problem, modes: &[PetalMode], t0: f64, y: &[f64]) -> Outcome {
     let mut rec = Recorder::new(p.geometry.count);
-    let free = |m: &PetalMode| m.hold == Hold::Free && m.regime == Regime::FreeFlight;
-    let error = if modes.len() != p.geometry.count || !modes.iter().all(free) {
+    let error = if modes.len() != p.geometry.count || !modes.iter().all(PetalMode::flies_free) {
         Some(format!(
             "{} petal modes for {} petals: flying apart needs every petal in free flight off the rod",
             modes.len(),
@@ -971,10 +979,7 @@ fn run_phases(p: &Problem, rec: &mut Recorder) -> Result<(), String> {
     rec.sample(&mut AsymmetricSystem::new(p, modes.clone())?, t, &y, true)?;
     let scale = scales(p, rod, p.geometry.count);
     while t < p.end_time {
-        if modes
-            .iter()
-            .all(|m| m.hold == Hold::Free && m.regime == Regime::FreeFlight)
-        {
+        if modes.iter().all(PetalMode::flies_free) {
             return fly_apart(p, &modes, t, &y, rec);
         }
         let mut sys = AsymmetricSystem::new(p, modes.clone())?;
