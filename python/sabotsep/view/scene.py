@@ -18,7 +18,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sabotsep import _core
 from sabotsep.case import Case, load_case
 
 DEFAULT_PHI_STEPS = 16  # azimuth intervals of a drawn petal (decimated mesh)
@@ -56,7 +55,7 @@ class PetalShape:
 def petal_shape(case: Case) -> PetalShape:
     """The case's petal geometry, from the core (the same profile, φo and cg it flies)."""
     core = case.core_dict()
-    outline = _core.petal_outline(case.to_core_json())
+    outline = case.petal_geometry()
     return PetalShape(
         profile=np.asarray(outline["profile"], dtype=float),
         half_angle=float(outline["half_angle"]),
