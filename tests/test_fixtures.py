@@ -21,6 +21,23 @@ def test_hvp_009_problem_fixture_is_current():
     )
 
 
+def test_hvp_015_monte_carlo_sample_fixture_is_current():
+    # Run 1 of `sabotsep montecarlo hvp_015 --seed 2` (default perturbations),
+    # the regression sample of sim_asymmetric.rs.
+    from sabotsep.study import CasePatcher, default_perturbations
+    from sabotsep.study.montecarlo import monte_carlo_case, sample_rows
+    from sabotsep.study.run import Study
+
+    fixture = json.loads((CORE_DATA / "hvp_015_asymmetric_sample.json").read_text())
+    patcher = CasePatcher(monte_carlo_case(sabotsep.load_case("hvp_015"), "asymmetric"))
+    rows = sample_rows(default_perturbations(4), patcher, 2, 2)
+    current = json.loads(Study("montecarlo", patcher, rows).problems(0)[1])
+    assert _same(fixture, current), (
+        "regenerate: write Study('montecarlo', patcher, rows).problems(0)[1] as built here"
+        " to crates/sabotsep-core/tests/data/hvp_015_asymmetric_sample.json"
+    )
+
+
 def _same(a, b) -> bool:
     if isinstance(a, dict) and isinstance(b, dict):
         return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
