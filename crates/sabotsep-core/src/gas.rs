@@ -36,6 +36,8 @@ pub enum GasError {
     PrandtlMeyerOutOfRange { nu: f64, nu_max: f64 },
     #[error("area ratio A/A* = {area_ratio} is invalid: expected a finite value >= 1")]
     InvalidAreaRatio { area_ratio: f64 },
+    #[error("stagnation pressure ratio p0/p = {ratio} is invalid: expected a finite value >= 1")]
+    InvalidStagnationRatio { ratio: f64 },
 }
 
 /// Which root of a two-valued relation is wanted.
@@ -93,6 +95,16 @@ pub fn stagnation_temperature_ratio(mach: f64, gamma: f64) -> Result<f64, GasErr
 /// p0/p = (T0/T)^(γ/(γ−1)).
 pub fn stagnation_pressure_ratio(mach: f64, gamma: f64) -> Result<f64, GasError> {
     Ok(stagnation_temperature_ratio(mach, gamma)?.powf(gamma / (gamma - 1.0)))
+}
+
+/// The Mach number with p0/p = `ratio` ≥ 1, the closed-form inverse of
+/// [`stagnation_pressure_ratio`]: M² = (2/(γ−1)) (ratio^((γ−1)/γ) − 1).
+pub fn mach_from_stagnation_pressure_ratio(ratio: f64, gamma: f64) -> Result<f64, GasError> {
+    check_gamma(gamma)?;
+    if !(ratio.is_finite() && ratio >= 1.0) {
+        return Err(GasError::InvalidStagnationRatio { ratio });
+    }
+    Ok((2.0 / (gamma - 1.0) * (ratio.powf((gamma - 1.0) / gamma) - 1.0)).sqrt())
 }
 
 /// ρ0/ρ = (T0/T)^(1/(γ−1)).

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 use sabotsep_core::aero::interaction::{InteractionPose, Pitch, PreparedSideFace};
-use sabotsep_core::aero::leeward::{band_unit_load, base_pressure, leeward_levels};
+use sabotsep_core::aero::leeward::{band_unit_load, leeward_levels};
 use sabotsep_core::aero::scoop::{PreparedStrip, RadialPressure};
 use sabotsep_core::aero::underside::{UndersideInputs, UndersideModel};
 use sabotsep_core::aero::Load;
@@ -199,14 +199,14 @@ fn the_outer_surface_is_at_the_freestream_until_pitched() {
         let levels = leeward_levels(&p.flow, &Pitch::new(alpha)).unwrap();
         assert_eq!(levels.outer, p.flow.free.pressure);
     }
-    let pb = base_pressure(&p.flow);
+    let pb = p.flow.base_pressure;
     assert!(pb > 0.0 && pb < p.flow.free.pressure);
 }
 
 #[test]
 fn the_leeward_level_falls_with_pitch_to_the_base_level() {
     let p = problem(ReferencePressure::Absolute);
-    let base = base_pressure(&p.flow);
+    let base = p.flow.base_pressure;
     let mut last = p.flow.free.pressure;
     for i in 1..60 {
         let alpha = 0.01 * f64::from(i);
@@ -215,6 +215,36 @@ fn the_leeward_level_falls_with_pitch_to_the_base_level() {
         last = outer;
     }
     assert_eq!(last, base);
+}
+
+#[test]
+fn the_leeward_level_is_floored_where_the_expansion_reaches_the_base_level() {
+    // The floor's turn found here by bisection on the independent expansion
+    // (NACA 1135 eqs. 171, 44) against the flow's closed-form threshold:
+    // just short of it the level expands (above the base), just past it the
+    // level is the base, and the two meet there.
+    use sabotsep_core::aero::leeward::LeewardPiece;
+    let p = problem(ReferencePressure::Absolute);
+    let (p_inf, m) = (p.flow.free.pressure, p.flow.mach);
+    let p_base = p_inf - p.flow.q / (m * m);
+    let expanded = |alpha: f64| p_inf * p_over_p0(mach_of_nu(nu(m) + alpha)) / p_over_p0(m);
+    let (mut lo, mut hi) = (0.0, 0.5);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if expanded(mid) > p_base {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let turn = p.flow.prandtl_meyer_at_base - p.flow.prandtl_meyer;
+    assert!((turn - lo).abs() < 1e-9, "{turn} vs {lo}");
+    let below = leeward_levels(&p.flow, &Pitch::new(lo - 1e-6)).unwrap();
+    let above = leeward_levels(&p.flow, &Pitch::new(lo + 1e-6)).unwrap();
+    assert_eq!(below.piece, LeewardPiece::Expanding);
+    assert_eq!(above.piece, LeewardPiece::AtBase);
+    assert!(below.outer > p_base && (below.outer / p_base - 1.0) < 1e-4);
+    assert_eq!(above.outer, p_base);
 }
 
 // ------------------------------------------------------------ pulse base

@@ -139,7 +139,19 @@ fn isentropic_rows() {
             "T/T0",
         );
         close(area_ratio(m, G).unwrap(), a, 1e-4, "A/A*");
+        // The table's p/p0 inverted in closed form gives the row's Mach
+        // number back (to the table's four digits: dM/M = dp/p / (γ M² ...)).
+        close(
+            mach_from_stagnation_pressure_ratio(1.0 / p, G).unwrap(),
+            m,
+            1e-4,
+            "M from p/p0",
+        );
     }
+    assert!(matches!(
+        mach_from_stagnation_pressure_ratio(0.9, G),
+        Err(GasError::InvalidStagnationRatio { ratio }) if ratio == 0.9
+    ));
     // [CFT] A/A* = 5.8218 at M = 0.10, inverted on the subsonic branch.
     close(
         mach_from_area_ratio(5.8218, G, FlowBranch::Subsonic).unwrap(),

@@ -95,12 +95,6 @@ pub enum LeewardPiece {
     AtBase,
 }
 
-/// Base pressure p_b = p∞ + q∞ Cp_b with Cp_b = −1/M∞² (p∞ (1 − γ/2) for a
-/// perfect gas, q∞ = γ p∞ M∞²/2; model.md §6.4.4).
-pub fn base_pressure(flow: &FlowState) -> f64 {
-    flow.free.pressure - flow.q / (flow.mach * flow.mach)
-}
-
 /// The outer surface at pitch α (front out positive) turns away from the
 /// freestream by α: for α > 0 the freestream expands through α
 /// (ν(M_L) = ν(M∞) + α, p_L = p∞ (p/p0)(M_L)/(p/p0)(M∞)), never below the
@@ -121,31 +115,24 @@ pub fn leeward_levels_on(
 ) -> Result<LeewardLevels, AeroError> {
     let p_inf = flow.free.pressure;
     let g = flow.free.gamma;
-    let base = base_pressure(flow);
+    let base = flow.base_pressure;
     let nu = flow.prandtl_meyer + pitch.sin.atan2(pitch.cos);
-    let expanded = || -> Result<f64, AeroError> {
-        let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
-        Ok(p_inf * flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?)
-    };
-    let (actual, level) = if pitch.sin <= 0.0 {
-        (LeewardPiece::Unpitched, None)
-    } else if nu >= flow.prandtl_meyer_max {
-        (LeewardPiece::AtBase, None)
+    // p_L falls with ν: past the turn that reaches the base level (a
+    // property of the flow) the level is floored, with no inversion.
+    let actual = if pitch.sin <= 0.0 {
+        LeewardPiece::Unpitched
+    } else if nu >= flow.prandtl_meyer_at_base {
+        LeewardPiece::AtBase
     } else {
-        let p = expanded()?;
-        if p > base {
-            (LeewardPiece::Expanding, Some(p))
-        } else {
-            (LeewardPiece::AtBase, Some(p))
-        }
+        LeewardPiece::Expanding
     };
     let outer = match held.unwrap_or(actual) {
         LeewardPiece::Unpitched => p_inf,
         LeewardPiece::AtBase => base,
-        LeewardPiece::Expanding => match level {
-            Some(p) => p,
-            None => expanded()?,
-        },
+        LeewardPiece::Expanding => {
+            let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
+            p_inf * flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?
+        }
     };
     Ok(LeewardLevels {
         outer,

@@ -159,29 +159,24 @@ pub fn solve_rod(
     // centripetal acceleration less C's free one and D_k the per-unit map
     // (positive definite). A sliding contact's reaction is N n̂: its rows
     // are these projected on n̂ (B_k n̂, scalar d_k). Either way
-    // R_k = D_k⁻¹ (c_k + B_kᵀ z).
-    let pin_rows = |q: &Vector3<f64>| {
-        let mut bk = nalgebra::Matrix6x3::zeros();
-        bk.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&Matrix3::identity());
-        bk.fixed_view_mut::<3, 3>(3, 0).copy_from(&q.cross_matrix());
-        bk
-    };
-    let slide_row = |c: &ContactTerms| {
-        let mut bk = Vector6::zeros();
-        bk.fixed_rows_mut::<3>(0).copy_from(&c.normal);
-        bk.fixed_rows_mut::<3>(3).copy_from(&c.q.cross(&c.normal));
-        bk
-    };
+    // R_k = D_k⁻¹ (c_k + B_kᵀ z), so A gains B_k D_k⁻¹ B_kᵀ and b loses
+    // B_k D_k⁻¹ c_k; with B_k = (I, Q), Q = [q_k]× (Qᵀ = −Q), written by
+    // its 3×3 blocks.
     let terms = |k: usize| {
         parts[k]
             .contact
             .as_ref()
             .expect("an active contact has terms")
     };
+    let pin_inverse = |per_unit: &Matrix3<f64>| {
+        per_unit
+            .try_inverse()
+            .filter(|m| m.iter().all(|v| v.is_finite()))
+    };
     for k in (0..parts.len()).filter(|&k| active[k]) {
         let c = terms(k);
         let centripetal = w.cross(&w.cross(&c.q));
+        let q = c.q.cross_matrix();
         match c.constraint {
             Constraint::Slide {
                 per_unit,
@@ -190,7 +185,9 @@ pub fn solve_rod(
                 if per_unit <= 0.0 || !per_unit.is_finite() {
                     return None;
                 }
-                let bk = slide_row(c);
+                let bk = Vector6::from_iterator(
+                    c.normal.iter().chain(c.q.cross(&c.normal).iter()).copied(),
+                );
                 let ck = c.normal.dot(&centripetal) - free_accel;
                 a += bk * bk.transpose() / per_unit;
                 b -= bk * (ck / per_unit);
@@ -199,36 +196,44 @@ pub fn solve_rod(
                 per_unit,
                 free_accel,
             } => {
-                let d_inv = per_unit.cholesky()?.inverse();
-                let bk = pin_rows(&c.q);
-                let ck = centripetal - free_accel;
-                a += bk * d_inv * bk.transpose();
-                b -= bk * (d_inv * ck);
+                let m = pin_inverse(&per_unit)?;
+                let (mq, qm) = (m * q, q * m);
+                let mut block = |r: usize, col: usize, v: Matrix3<f64>| {
+                    let mut view = a.fixed_view_mut::<3, 3>(r, col);
+                    view += v;
+                };
+                block(0, 0, m);
+                block(0, 3, -mq);
+                block(3, 0, qm);
+                block(3, 3, -(q * mq));
+                let mc = m * (centripetal - free_accel);
+                let mut top = b.fixed_rows_mut::<3>(0);
+                top -= mc;
+                let mut bottom = b.fixed_rows_mut::<3>(3);
+                bottom -= c.q.cross(&mc);
             }
         }
     }
-    let z = a.lu().solve(&b)?;
+    let z = a.cholesky()?.solve(&b);
+    let (z_a, z_alpha) = (z.fixed_rows::<3>(0), z.fixed_rows::<3>(3));
     for (k, rk) in reaction.iter_mut().enumerate() {
         *rk = if active[k] {
             let c = terms(k);
             let centripetal = w.cross(&w.cross(&c.q));
+            // B_kᵀ z = z_a + Qᵀ z_α = z_a + z_α × q.
+            let bz = z_a + z_alpha.cross(&c.q);
             match c.constraint {
                 Constraint::Slide {
                     per_unit,
                     free_accel,
                 } => {
                     let ck = c.normal.dot(&centripetal) - free_accel;
-                    c.normal * ((ck + slide_row(c).dot(&z)) / per_unit)
+                    c.normal * ((ck + c.normal.dot(&bz)) / per_unit)
                 }
                 Constraint::Pin {
                     per_unit,
                     free_accel,
-                } => {
-                    let ck = centripetal - free_accel;
-                    per_unit
-                        .cholesky()?
-                        .solve(&(ck + pin_rows(&c.q).transpose() * z))
-                }
+                } => pin_inverse(&per_unit)? * (centripetal - free_accel + bz),
             }
         } else {
             Vector3::zeros()
