@@ -118,6 +118,44 @@ def test_a_run_with_known_units_does_not_import_pint(tmp_path):
     ).read_text()
 
 
+def test_a_monte_carlo_with_known_units_does_not_import_pint(tmp_path):
+    # The default perturbations are written in the fields' own units, so
+    # their numbers need no conversion: once the units are known (the first
+    # process), the command leaves pint unimported, with the same samples.
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
+    script = (
+        "import sys\n"
+        "from sabotsep.cli import main\n"
+        "code = main(['montecarlo', 'hvp_009', '--samples', '4', '--seed', '3',"
+        " '--out', sys.argv[1]])\n"
+        "print('pint' in sys.modules)\n"
+        "sys.exit(code)\n"
+    )
+    seen = []
+    for name in ("first", "second"):
+        done = subprocess.run(
+            [sys.executable, "-c", script, str(tmp_path / name)],
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        seen.append(done.stdout.splitlines()[-1])
+    assert seen == ["True", "False"]
+    first, second = (
+        (tmp_path / name / "samples.csv").read_text().splitlines() for name in ("first", "second")
+    )
+    assert first == second
+
+
+def test_a_number_in_the_fields_own_unit_is_read_without_conversion():
+    parse_quantity("1 rad/s", "angular velocity")  # the unit's facts, learnt
+    assert units.magnitude_in("40.0 rad/s", "rad / s") == 40.0
+    assert units.magnitude_in("40.0 rad/s", "deg / s") is None
+    assert units.magnitude_in("40.0", "rad / s") is None
+    assert units.magnitude_in("forty rad/s", "rad / s") is None
+
+
 def test_a_case_holds_values_that_round_trip_through_its_toml():
     case = load_case("hvp_009")
     again = type(case).from_toml(case.to_toml())

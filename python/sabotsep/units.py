@@ -286,7 +286,8 @@ for _name in (
     setattr(Value, _name, _delegate(_name))
 
 
-def _is_pint_quantity(value: Any) -> bool:
+def is_pint_quantity(value: Any) -> bool:
+    """Whether `value` is a pint Quantity (only if pint is imported already)."""
     pint = sys.modules.get("pint")
     return pint is not None and isinstance(value, pint.Quantity)
 
@@ -301,7 +302,7 @@ def parse_quantity(value: object, kind: str) -> Value:
     bare = f"{expected} with a unit (e.g. '1.0 {spec.si}'), got the bare number"
     if isinstance(value, Value):
         number, unit = value.magnitude, value.unit
-    elif _is_pint_quantity(value):
+    elif is_pint_quantity(value):
         number, unit = float(value.magnitude), str(value.units)  # type: ignore[attr-defined]
     elif isinstance(value, bool) or not isinstance(value, str | int | float):
         raise UnitError(f"{expected}, got {value!r}")
@@ -323,6 +324,20 @@ def parse_quantity(value: object, kind: str) -> Value:
     if not math.isfinite(number):
         raise UnitError(f"{expected}, got {value!r} (not a finite number)")
     return Value(number, unit)
+
+
+def magnitude_in(text: str, unit: str) -> float | None:
+    """The number of "<number> <unit>" when its unit is `unit` (the same
+    symbol as pint writes it, from the unit facts): no conversion, so no
+    pint. None for any other text, which pint reads."""
+    match = _NUMBER_AND_UNIT.match(text)
+    if match is None:
+        return None
+    number, written = match.groups()
+    known = facts().get(written) if written else None
+    if known is None or known["symbol"] != unit:
+        return None
+    return float(number)
 
 
 def _learn(value: object, unit: str, kind: str, expected: str) -> dict[str, Any]:

@@ -17,8 +17,6 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import pint
-
 from sabotsep.case import Case, load_case
 from sabotsep.files import COMMAND_LINE, PYTHON, FolderOptions, OutputFolder
 from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, option, parse_vary
@@ -33,6 +31,7 @@ from sabotsep.study.result import (
 )
 from sabotsep.study.run import DEFAULT_CHUNK, DEFAULT_STATIONS_M, Study, run_study
 from sabotsep.study.store import ChunkStore
+from sabotsep.units import is_pint_quantity
 
 Vary = str | Sequence[str] | Mapping[str, Any]
 Distances = Sequence[float | str] | None
@@ -308,7 +307,7 @@ def _axes(vary: Vary, patcher: CasePatcher, python: bool) -> list[Axis]:
 
 
 def _text(value: Any) -> str:
-    if isinstance(value, pint.Quantity):
+    if is_pint_quantity(value):
         return f"{value.magnitude!r} {value.units:~}"
     return str(value)
 

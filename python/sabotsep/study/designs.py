@@ -14,11 +14,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pint
 
+from sabotsep import units
 from sabotsep.study.limits import check_run_count
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
-from sabotsep.units import Quantity
 
 
 @dataclass(frozen=True)
@@ -40,10 +39,14 @@ def _number(text: str, unit: str, where: str) -> float:
         return float(text)
     except ValueError:
         pass
+    same = units.magnitude_in(text, unit)
+    if same is not None:
+        return same
+    # A quantity to convert: pint's registry, built on this first need.
     try:
-        q = Quantity(text)
+        q = units.Quantity(text)
         return float(q.to(unit).magnitude) if unit else float(q.to("dimensionless").magnitude)
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError) as err:
+    except (units.pint.errors.PintError, ValueError, TypeError, AttributeError) as err:
         expected = f"a number or a quantity convertible to {unit!r}" if unit else "a number"
         raise StudyError(f"{where}: {text!r}: expected {expected} ({err})") from None
 

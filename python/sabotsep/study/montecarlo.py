@@ -23,6 +23,7 @@ from sabotsep.files import InputFileError, read_text
 from sabotsep.study.designs import _number, option
 from sabotsep.study.limits import check_run_count
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
+from sabotsep.units import format_quantity
 
 DISTRIBUTIONS = ("normal", "uniform", "triangular", "nominal")
 
@@ -192,5 +193,5 @@ def monte_carlo_case(case: Case, discard: str = "asymmetric") -> Case:
     if case.initial.release_delay is None:
         overrides["initial.release_delay"] = ["0 s"] * n
     if case.initial.pitch_rates is None:
-        overrides["initial.pitch_rates"] = [f"{rate.magnitude!r} {rate.units:~}"] * n
+        overrides["initial.pitch_rates"] = [format_quantity(rate)] * n
     return case.with_overrides(overrides)
