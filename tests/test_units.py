@@ -86,33 +86,43 @@ def test_a_value_is_a_pint_quantity_for_everything_else():
     assert str(q) == "0.0353 foot" and units.display_quantity(q) == "0.0353 ft"
 
 
-def test_a_run_with_known_units_does_not_import_pint(tmp_path):
-    # The first process learns hvp_009's units from pint; the second reads
-    # them from the cache and leaves pint unimported, with the same outputs.
+def _twice_with_one_unit_cache(tmp_path, command: str) -> list[list[str]]:
+    """The stdout lines of `main([...command, '--out', <folder>])` run in two
+    fresh processes sharing one user cache (folders `first`, `second`), each
+    ending with whether pint was imported."""
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
     script = (
         "import sys\n"
         "from sabotsep.cli import main\n"
-        "code = main(['run', 'hvp_009', '--out', sys.argv[1]])\n"
+        f"code = main([{command}, '--out', sys.argv[1]])\n"
         "print('pint' in sys.modules)\n"
         "sys.exit(code)\n"
     )
-    outputs = []
-    for name in ("first", "second"):
-        done = subprocess.run(
+    return [
+        subprocess.run(
             [sys.executable, "-c", script, str(tmp_path / name)],
             env=env,
             capture_output=True,
             text=True,
             check=True,
-        )
-        outputs.append(done.stdout.splitlines())
+        ).stdout.splitlines()
+        for name in ("first", "second")
+    ]
+
+
+def test_a_run_with_known_units_does_not_import_pint(tmp_path):
+    # The first process learns hvp_009's units from pint; the second reads
+    # them from the cache and leaves pint unimported, with the same outputs.
+    (*first, first_pint), (*second, second_pint) = _twice_with_one_unit_cache(
+        tmp_path, "'run', 'hvp_009'"
+    )
+    summaries = []
+    for name in ("first", "second"):
         summary = json.loads((tmp_path / name / "summary.json").read_text())
         summary.pop("run_time_s")
-        outputs[-1].append(summary)
-    (*first, first_pint, first_summary), (*second, second_pint, second_summary) = outputs
+        summaries.append(summary)
     assert (first_pint, second_pint) == ("True", "False")
-    assert first[:-1] == second[:-1] and first_summary == second_summary
+    assert first[:-1] == second[:-1] and summaries[0] == summaries[1]
     assert (tmp_path / "first" / "case.toml").read_text() == (
         tmp_path / "second" / "case.toml"
     ).read_text()
@@ -122,26 +132,10 @@ def test_a_monte_carlo_with_known_units_does_not_import_pint(tmp_path):
     # The default perturbations are written in the fields' own units, so
     # their numbers need no conversion: once the units are known (the first
     # process), the command leaves pint unimported, with the same samples.
-    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
-    script = (
-        "import sys\n"
-        "from sabotsep.cli import main\n"
-        "code = main(['montecarlo', 'hvp_009', '--samples', '4', '--seed', '3',"
-        " '--out', sys.argv[1]])\n"
-        "print('pint' in sys.modules)\n"
-        "sys.exit(code)\n"
+    runs = _twice_with_one_unit_cache(
+        tmp_path, "'montecarlo', 'hvp_009', '--samples', '4', '--seed', '3'"
     )
-    seen = []
-    for name in ("first", "second"):
-        done = subprocess.run(
-            [sys.executable, "-c", script, str(tmp_path / name)],
-            env=env,
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-        seen.append(done.stdout.splitlines()[-1])
-    assert seen == ["True", "False"]
+    assert [lines[-1] for lines in runs] == ["True", "False"]
     first, second = (
         (tmp_path / name / "samples.csv").read_text().splitlines() for name in ("first", "second")
     )
