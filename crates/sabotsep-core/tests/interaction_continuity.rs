@@ -72,3 +72,56 @@ proptest! {
         prop_assert!((d.sin() - (theta - alpha).sin()).abs() < 1e-15);
     }
 }
+
+#[test]
+fn a_poses_branch_without_the_load_is_the_loads_branch() {
+    // The integrator's probes read `branch`; the steps read `load`'s. Over
+    // pitches either side of α = 0, the leeward floor and detachment, gaps
+    // open and closed, every reading of the scoop and the reference
+    // pressure, and the analytical pressures, the two agree.
+    use sabotsep_core::aero::interaction::InteractionPose;
+    use sabotsep_core::models::{Interaction, ReferencePressure, ScoopLoading};
+    let mut checked = 0;
+    for scoop in [ScoopLoading::Literal, ScoopLoading::Cavity] {
+        for reference in [ReferencePressure::Gauge, ReferencePressure::Absolute] {
+            for interaction in [Interaction::Paper, Interaction::Analytic] {
+                let mut spec: ProblemSpec = serde_json::from_str(HVP_009).unwrap();
+                spec.models.scoop_loading = Some(scoop);
+                spec.models.reference_pressure = Some(reference);
+                spec.models.interaction = Some(interaction);
+                let p = Problem::from_spec(&spec).unwrap();
+                let mut tokens = std::collections::BTreeSet::new();
+                for i in 0..=60 {
+                    let alpha = -0.2 + 0.02 * f64::from(i);
+                    for (corner_gap, aft_gap) in [(0.0, 0.0), (1e-4, 3e-4), (2e-3, 1e-3)] {
+                        let pose = InteractionPose {
+                            pitch: Pitch::new(alpha),
+                            corner_gap,
+                            aft_gap,
+                        };
+                        let s = &p.interaction_surfaces;
+                        let load = p.interaction.load(s, &p.flow, &pose, None);
+                        let branch = p.interaction.branch(s, &p.flow, &pose);
+                        match (load, branch) {
+                            (Ok(l), Ok(b)) => {
+                                assert_eq!(l.branch, b, "{scoop:?} {reference:?} {alpha}");
+                                tokens.insert(b.token());
+                                checked += 1;
+                            }
+                            (Err(_), Err(_)) => {}
+                            (l, b) => panic!("{alpha}: load {l:?}, branch {b:?}"),
+                        }
+                    }
+                }
+                // The sweep crosses switches (one branch for the analytical).
+                let want = if interaction == Interaction::Analytic {
+                    1
+                } else {
+                    4
+                };
+                assert!(tokens.len() >= want, "{scoop:?} {reference:?}: {tokens:?}");
+            }
+        }
+    }
+    assert!(checked > 1000);
+}

@@ -131,16 +131,31 @@ impl InteractionVariant {
             scoop_flow: ScoopFlow::Stagnation,
             underside_regime: UndersideRegime::Supersonic,
             underside: loads.underside,
-            // Smooth in the pose: the analytical pressures have no switch.
-            branch: LoadBranch {
-                scoop: ScoopFlow::Stagnation,
-                outer_compressed: false,
-                underside: UndersideRegime::Supersonic,
-                pulse_pieces: None,
-                corner_closed: false,
-                aft_closed: false,
-                leeward: None,
-            },
+            branch: ANALYTIC_BRANCH,
         })
     }
+
+    /// The branch `load` returns at the pose, without its integrals.
+    pub fn branch(
+        &self,
+        surfaces: &InteractionSurfaces,
+        flow: &FlowState,
+        pose: &InteractionPose,
+    ) -> Result<LoadBranch, AeroError> {
+        match &self.analytic {
+            None => self.paper.branch(surfaces, flow, pose),
+            Some(_) => Ok(ANALYTIC_BRANCH),
+        }
+    }
 }
+
+/// Smooth in the pose: the analytical pressures have no switch.
+const ANALYTIC_BRANCH: LoadBranch = LoadBranch {
+    scoop: ScoopFlow::Stagnation,
+    outer_compressed: false,
+    underside: UndersideRegime::Supersonic,
+    pulse_pieces: None,
+    corner_closed: false,
+    aft_closed: false,
+    leeward: None,
+};

@@ -11,11 +11,12 @@ use nalgebra::Vector3;
 
 use super::branch::{pulse_pieces, HeldPieces, LoadBranch};
 use super::flow::FlowState;
-use super::leeward::LeewardFaces;
+use super::leeward::{leeward_piece, LeewardFaces, LeewardPiece};
 pub use super::pitch::Pitch;
 use super::scoop::{PreparedStrip, RadialPressure};
 use super::underside::{
     CornerExpansion, UndersideInputs, UndersideModel, UndersidePressure, UndersideRegime,
+    UndersideSolution,
 };
 use super::{AeroError, Load};
 use crate::gas::{self, ShockBranch, Turn};
@@ -301,15 +302,60 @@ impl InteractionModel {
         pose: &InteractionPose,
         held: Option<&HeldPieces>,
     ) -> Result<InteractionLoad, AeroError> {
+        let (sp, under) = self.flows(surfaces, flow, pose)?;
+        let mut load = Load::ZERO;
+        for (strip, law) in surfaces.scoop.iter().zip(&sp.segments[..sp.count]) {
+            load += strip.load(law);
+        }
+        let p_inf = flow.free.pressure;
+        let factor = self.underside_factor;
+        let underside = underside_load(&under.pressure, p_inf, factor, surfaces, held);
+        load += underside;
+        load += side_face_load(&under.pressure, p_inf, factor, surfaces, held);
+        let leeward = if self.reference_pressure == ReferencePressure::Absolute {
+            let held_piece = held.and_then(|h| h.leeward);
+            let (extra, piece) = surfaces.leeward.load(flow, &pose.pitch, held_piece)?;
+            load += extra;
+            Some(piece)
+        } else {
+            None
+        };
+        Ok(InteractionLoad {
+            load,
+            scoop_flow: sp.flow,
+            underside_regime: under.regime,
+            underside,
+            branch: self.branch_of(surfaces, pose, &sp, &under, leeward),
+        })
+    }
+
+    /// The branch `load` would return at this pose, without its integrals
+    /// (the integrator's probes of where a switch lies, model.md §3.9).
+    pub fn branch(
+        &self,
+        surfaces: &InteractionSurfaces,
+        flow: &FlowState,
+        pose: &InteractionPose,
+    ) -> Result<LoadBranch, AeroError> {
+        let (sp, under) = self.flows(surfaces, flow, pose)?;
+        let leeward = (self.reference_pressure == ReferencePressure::Absolute)
+            .then(|| leeward_piece(flow, &pose.pitch));
+        Ok(self.branch_of(surfaces, pose, &sp, &under, leeward))
+    }
+
+    /// The pose's scoop pressures and underside flow: what both the load
+    /// and its branch are read from.
+    fn flows(
+        &self,
+        surfaces: &InteractionSurfaces,
+        flow: &FlowState,
+        pose: &InteractionPose,
+    ) -> Result<(ScoopPressures, UndersideSolution), AeroError> {
         let scoop = &surfaces.scoop;
         let sp = match self.scoop_loading {
             ScoopLoading::Literal => scoop_pressures(scoop, flow, &pose.pitch, self.detached)?,
             ScoopLoading::Cavity => cavity_pressures(scoop.len(), flow)?,
         };
-        let mut load = Load::ZERO;
-        for (strip, law) in scoop.iter().zip(&sp.segments[..sp.count]) {
-            load += strip.load(law);
-        }
         let theta_f = scoop[0].strip.theta;
         let scoop_state = match (self.attached_corner, sp.flow, sp.count) {
             (AttachedCorner::ScoopState, ScoopFlow::Attached, 1) => {
@@ -334,21 +380,19 @@ impl InteractionModel {
             exit_gap: aft_gap,
         };
         let under = self.underside.solve_with(&inputs, Some(&corner))?;
-        let p_inf = flow.free.pressure;
-        let factor = self.underside_factor;
-        let underside = underside_load(&under.pressure, p_inf, factor, surfaces, held);
-        load += underside;
-        load += side_face_load(&under.pressure, p_inf, factor, surfaces, held);
-        let leeward = if self.reference_pressure == ReferencePressure::Absolute {
-            let held_piece = held.and_then(|h| h.leeward);
-            let (extra, piece) = surfaces.leeward.load(flow, &pose.pitch, held_piece)?;
-            load += extra;
-            Some(piece)
-        } else {
-            None
-        };
-        let outer = &scoop[scoop.len() - 1];
-        let branch = LoadBranch {
+        Ok((sp, under))
+    }
+
+    fn branch_of(
+        &self,
+        surfaces: &InteractionSurfaces,
+        pose: &InteractionPose,
+        sp: &ScoopPressures,
+        under: &UndersideSolution,
+        leeward: Option<LeewardPiece>,
+    ) -> LoadBranch {
+        let outer = &surfaces.scoop[surfaces.scoop.len() - 1];
+        LoadBranch {
             scoop: sp.flow,
             outer_compressed: sp.flow == ScoopFlow::Attached
                 && deflection_trig(outer, &pose.pitch).sin > 0.0,
@@ -357,14 +401,7 @@ impl InteractionModel {
             corner_closed: pose.corner_gap < MIN_GAP,
             aft_closed: pose.aft_gap < MIN_GAP,
             leeward,
-        };
-        Ok(InteractionLoad {
-            load,
-            scoop_flow: sp.flow,
-            underside_regime: under.regime,
-            underside,
-            branch,
-        })
+        }
     }
 }
 

@@ -104,6 +104,24 @@ pub fn leeward_levels(flow: &FlowState, pitch: &Pitch) -> Result<LeewardLevels, 
     leeward_levels_on(flow, pitch, None)
 }
 
+/// ν of the freestream expanded through the pitch α (model.md §6.4.4).
+fn expanded_turn(flow: &FlowState, pitch: &Pitch) -> f64 {
+    flow.prandtl_meyer + pitch.sin.atan2(pitch.cos)
+}
+
+/// The outer level's piece the pitch is on (model.md §6.4.4): p_L falls
+/// with ν, so past the turn that reaches the base level (a property of the
+/// flow) the level is floored, with no Prandtl–Meyer inversion.
+pub fn leeward_piece(flow: &FlowState, pitch: &Pitch) -> LeewardPiece {
+    if pitch.sin <= 0.0 {
+        LeewardPiece::Unpitched
+    } else if expanded_turn(flow, pitch) >= flow.prandtl_meyer_at_base {
+        LeewardPiece::AtBase
+    } else {
+        LeewardPiece::Expanding
+    }
+}
+
 /// `leeward_levels` by the formula of piece `held` (`None`: the piece the
 /// pitch is on), continued past its switch (model.md §3.9): p∞, the
 /// Prandtl–Meyer level (a compression for α < 0, below the base level past
@@ -116,21 +134,12 @@ pub fn leeward_levels_on(
     let p_inf = flow.free.pressure;
     let g = flow.free.gamma;
     let base = flow.base_pressure;
-    let nu = flow.prandtl_meyer + pitch.sin.atan2(pitch.cos);
-    // p_L falls with ν: past the turn that reaches the base level (a
-    // property of the flow) the level is floored, with no inversion.
-    let actual = if pitch.sin <= 0.0 {
-        LeewardPiece::Unpitched
-    } else if nu >= flow.prandtl_meyer_at_base {
-        LeewardPiece::AtBase
-    } else {
-        LeewardPiece::Expanding
-    };
+    let actual = leeward_piece(flow, pitch);
     let outer = match held.unwrap_or(actual) {
         LeewardPiece::Unpitched => p_inf,
         LeewardPiece::AtBase => base,
         LeewardPiece::Expanding => {
-            let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
+            let m_l = gas::mach_from_prandtl_meyer(expanded_turn(flow, pitch), g)?;
             p_inf * flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?
         }
     };

@@ -174,19 +174,13 @@ fn petal_loads(
             branch: petal::branch(p, regime, s)?,
         });
     }
-    let wind = petal::wind_body(p, s);
-    let g = &p.geometry;
-    let u = &g.underside;
-    let gap = |q: Vector3<f64>| rod.gap(&point_of(p, s, &q), p.rod_radius).0;
-    let pose = InteractionPose {
-        pitch: Pitch::of_wind(&wind),
-        corner_gap: gap(Vector3::new(0.0, u.r, u.z1)),
-        aft_gap: gap(Vector3::new(0.0, u.r, u.z0)),
-    };
-    let interaction = p
-        .interaction
-        .load(&p.interaction_surfaces, &p.flow, &pose, held)?;
-    let acting = interaction.load.moved(&Vector3::zeros(), &g.cg);
+    let interaction = p.interaction.load(
+        &p.interaction_surfaces,
+        &p.flow,
+        &interaction_pose(p, s, rod),
+        held,
+    )?;
+    let acting = interaction.load.moved(&Vector3::zeros(), &p.geometry.cg);
     Ok(RegimeLoads {
         acting,
         underside: Some(interaction.underside),
@@ -194,6 +188,18 @@ fn petal_loads(
         interaction_fy: acting.force.y,
         branch: interaction.branch.token(),
     })
+}
+
+/// The interaction model's pose of petal `s` beside the moving rod: its
+/// pitch in the wind and its channel's gaps to the rod (model.md §7.6).
+fn interaction_pose(p: &Problem, s: &BodyState, rod: &RodAxis) -> InteractionPose {
+    let u = &p.geometry.underside;
+    let gap = |q: Vector3<f64>| rod.gap(&point_of(p, s, &q), p.rod_radius).0;
+    InteractionPose {
+        pitch: Pitch::of_wind(&petal::wind_body(p, s)),
+        corner_gap: gap(Vector3::new(0.0, u.r, u.z1)),
+        aft_gap: gap(Vector3::new(0.0, u.r, u.z0)),
+    }
 }
 
 /// Interaction minus Newtonian radial force on a petal in the interaction
@@ -391,10 +397,11 @@ impl<'a> AsymmetricSystem<'a> {
             return petal::branch(p, regime, &s).map_err(rhs_err);
         }
         let rod = self.rod_state(y).map_err(rhs_err)?;
-        let axis = self.rod_axis(&rod, k);
-        Ok(petal_loads(p, &s, &axis, regime, None)
-            .map_err(rhs_err)?
-            .branch)
+        let pose = interaction_pose(p, &s, &self.rod_axis(&rod, k));
+        let branch = p
+            .interaction
+            .branch(&p.interaction_surfaces, &p.flow, &pose);
+        Ok(branch.map_err(rhs_err)?.token())
     }
 
     /// The rod's axis in petal `k`'s rest frame.

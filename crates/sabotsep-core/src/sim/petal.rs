@@ -151,7 +151,15 @@ pub fn newtonian_cg(problem: &Problem, s: &impl Placement) -> Result<Load, AeroE
 /// shadowing's.
 pub fn branch(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<u64, AeroError> {
     match regime {
-        Regime::Interaction => Ok(interaction_cg(problem, s, None)?.0.branch.token()),
+        Regime::Interaction => {
+            let wind = wind_body(problem, s);
+            let pose = interaction_pose(problem, s, &wind);
+            let surfaces = &problem.interaction_surfaces;
+            Ok(problem
+                .interaction
+                .branch(surfaces, &problem.flow, &pose)?
+                .token())
+        }
         Regime::FreeFlight => problem.free_surfaces.branch(
             problem.newtonian,
             problem.flow.free.density,
