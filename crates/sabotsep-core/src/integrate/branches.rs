@@ -231,8 +231,10 @@ impl BranchWatch {
 
     /// Narrow the bracket of the first switch of the `changed` parts on the
     /// step's dense output to `width`. Past the switch once any changed part
-    /// has left its branch; the part found to have left is asked first at
-    /// the next probe.
+    /// has left its branch. The parts asked before the one found to have
+    /// left were still on theirs at that probe, which becomes the bracket's
+    /// end: their switches lie past it, so they are asked no more (and
+    /// `changed` keeps only the parts that may switch inside the bracket).
     #[allow(clippy::too_many_arguments)]
     fn bisect<S: OdeSystem>(
         &mut self,
@@ -241,7 +243,7 @@ impl BranchWatch {
         step: Step,
         (mut before, mut after): (f64, f64),
         width: f64,
-        changed: &mut [usize],
+        changed: &mut Vec<usize>,
         y_dense: &mut [f64],
     ) -> (f64, f64) {
         while (after - before).abs() > width {
@@ -251,7 +253,7 @@ impl BranchWatch {
                 .iter()
                 .position(|&k| self.probe(sys, mid, y_dense, k) != self.at_start[k]);
             if let Some(i) = moved {
-                changed.swap(0, i);
+                changed.drain(..i);
                 after = mid;
             } else {
                 before = mid;
