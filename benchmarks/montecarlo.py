@@ -19,20 +19,21 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.3): revision 7699817, the
+# The previous version (docs/performance.md §1.0.4): revision ef06d27, the
 # last stop that landed, installed in its own environment and run by this
-# script on the machine of the figures in §1.0.3, alternating with this
-# tree: its median run of the final set of three. s for 10,000 samples
-# scaled from 1,000. The machine's speed moves by a fifth within minutes.
+# script (--samples 2000) on the machine of the figures in §1.0.4,
+# alternating with this tree: its median run of three. s for 10,000
+# samples scaled from 2,000. The machine's speed moves by a fifth within
+# minutes.
 PREVIOUS = {
-    "command wall": 38.69,
-    "imports (case, study)": 0.89,
+    "command wall": 27.04,
+    "imports (case, study)": 0.51,
     "case": 0.01,
-    "draws": 0.29,
-    "problem JSON": 0.39,
-    "core batch, 2 threads": 35.56,
-    "statistics": 0.23,
-    "convergence figure": 1.18,
+    "draws": 0.17,
+    "problem JSON": 0.22,
+    "core batch, 2 threads": 23.79,
+    "statistics": 0.12,
+    "convergence figure": 0.78,
 }
 TARGET_S = 20.0
 
