@@ -35,10 +35,9 @@ pub struct FlowState {
     pub shocks: gas::ShockStream,
     /// p*/p0 of the gas: the sonic pressure of a stagnation pressure (§2.1).
     pub sonic_pressure_ratio: f64,
-    /// ν(M∞) and ν_max, rad, and p0/p at M∞: where a Prandtl–Meyer
-    /// expansion of the freestream starts (§2.1, §2.5; model.md §6.4.4).
+    /// ν(M∞), rad, and p0/p at M∞: where a Prandtl–Meyer expansion of the
+    /// freestream starts (§2.1, §2.5; model.md §6.4.4).
     pub prandtl_meyer: f64,
-    pub prandtl_meyer_max: f64,
     pub stagnation_ratio: f64,
     /// The base level p_b = p∞ + q∞ Cp_b, Cp_b = −1/M∞², Pa (model.md §6.4.4).
     pub base_pressure: f64,
@@ -56,14 +55,13 @@ impl FlowState {
         let pitot = free.pressure * gas::pitot_pressure_ratio(mach, g)?;
         let shocks = gas::ShockStream::new(mach, g)?;
         let stagnation_ratio = gas::stagnation_pressure_ratio(mach, g)?;
-        let prandtl_meyer_max = gas::prandtl_meyer_max(g)?;
         let base_pressure = free.pressure - q / (mach * mach);
         // p_L = p_b where p0/p(M_L) = (p∞/p_b) p0/p(M∞): closed form in M_L.
         let prandtl_meyer_at_base = if base_pressure > 0.0 {
             let ratio = stagnation_ratio * free.pressure / base_pressure;
             gas::prandtl_meyer(gas::mach_from_stagnation_pressure_ratio(ratio, g)?, g)?
         } else {
-            prandtl_meyer_max
+            gas::prandtl_meyer_max(g)?
         };
         Ok(Self {
             free,
@@ -75,7 +73,6 @@ impl FlowState {
             shocks,
             sonic_pressure_ratio: gas::sonic_ratios(g)?.pressure,
             prandtl_meyer: gas::prandtl_meyer(mach, g)?,
-            prandtl_meyer_max,
             stagnation_ratio,
             base_pressure,
             prandtl_meyer_at_base,

@@ -113,9 +113,14 @@ fn expanded_turn(flow: &FlowState, pitch: &Pitch) -> f64 {
 /// with ν, so past the turn that reaches the base level (a property of the
 /// flow) the level is floored, with no Prandtl–Meyer inversion.
 pub fn leeward_piece(flow: &FlowState, pitch: &Pitch) -> LeewardPiece {
+    piece_at(flow, pitch, expanded_turn(flow, pitch))
+}
+
+/// `leeward_piece` with the pitch's `expanded_turn` ν given.
+fn piece_at(flow: &FlowState, pitch: &Pitch, nu: f64) -> LeewardPiece {
     if pitch.sin <= 0.0 {
         LeewardPiece::Unpitched
-    } else if expanded_turn(flow, pitch) >= flow.prandtl_meyer_at_base {
+    } else if nu >= flow.prandtl_meyer_at_base {
         LeewardPiece::AtBase
     } else {
         LeewardPiece::Expanding
@@ -134,12 +139,13 @@ pub fn leeward_levels_on(
     let p_inf = flow.free.pressure;
     let g = flow.free.gamma;
     let base = flow.base_pressure;
-    let actual = leeward_piece(flow, pitch);
+    let nu = expanded_turn(flow, pitch);
+    let actual = piece_at(flow, pitch, nu);
     let outer = match held.unwrap_or(actual) {
         LeewardPiece::Unpitched => p_inf,
         LeewardPiece::AtBase => base,
         LeewardPiece::Expanding => {
-            let m_l = gas::mach_from_prandtl_meyer(expanded_turn(flow, pitch), g)?;
+            let m_l = gas::mach_from_prandtl_meyer(nu, g)?;
             p_inf * flow.stagnation_ratio / gas::stagnation_pressure_ratio(m_l, g)?
         }
     };

@@ -176,7 +176,6 @@ pub fn solve_rod(
     for k in (0..parts.len()).filter(|&k| active[k]) {
         let c = terms(k);
         let centripetal = w.cross(&w.cross(&c.q));
-        let q = c.q.cross_matrix();
         match c.constraint {
             Constraint::Slide {
                 per_unit,
@@ -197,6 +196,7 @@ pub fn solve_rod(
                 free_accel,
             } => {
                 let m = pin_inverse(&per_unit)?;
+                let q = c.q.cross_matrix();
                 let (mq, qm) = (m * q, q * m);
                 let mut block = |r: usize, col: usize, v: Matrix3<f64>| {
                     let mut view = a.fixed_view_mut::<3, 3>(r, col);
