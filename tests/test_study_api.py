@@ -97,6 +97,16 @@ def test_vary_accepts_a_mapping_of_specs_and_the_command_lines_strings():
     )
     pd.testing.assert_frame_equal(grid.table, text.table)
     assert list(grid.table["initial.pitch_rate"]) == [0.0, 100.0, 0.0, 100.0]
+    # A pint quantity is read as the text of its value and unit.
+    from sabotsep.units import ureg
+
+    rate = ureg.Quantity(100.0, "rad/s").to("deg/s")
+    quantity = sabotsep.sweep(
+        "hvp_009",
+        {"freestream.pressure": "370torr:430torr:2", "initial.pitch_rate": [0, rate]},
+        progress=False,
+    )
+    assert list(quantity.table["initial.pitch_rate"]) == pytest.approx([0.0, 100.0, 0.0, 100.0])
 
 
 def test_the_stations_dataset_is_run_by_station_by_body_with_units():

@@ -31,7 +31,7 @@ from sabotsep.study.result import (
 )
 from sabotsep.study.run import DEFAULT_CHUNK, DEFAULT_STATIONS_M, Study, run_study
 from sabotsep.study.store import ChunkStore
-from sabotsep.units import is_pint_quantity
+from sabotsep.units import format_quantity, is_pint_quantity
 
 Vary = str | Sequence[str] | Mapping[str, Any]
 Distances = Sequence[float | str] | None
@@ -307,9 +307,7 @@ def _axes(vary: Vary, patcher: CasePatcher, python: bool) -> list[Axis]:
 
 
 def _text(value: Any) -> str:
-    if is_pint_quantity(value):
-        return f"{value.magnitude!r} {value.units:~}"
-    return str(value)
+    return format_quantity(value) if is_pint_quantity(value) else str(value)
 
 
 def _distances(values: Distances, what: str) -> list[float]:
