@@ -5,6 +5,7 @@ the errors a Python user gets."""
 
 from __future__ import annotations
 
+import csv
 import json
 
 import numpy as np
@@ -200,6 +201,29 @@ def test_some_failed_runs_warn_and_stay_in_the_table():
         study = sabotsep.sweep("hvp_009", {"solver.max_steps": [2, 100000]}, progress=False)
     assert study.failed == 1 and study.table["error"].isna().iloc[1]
     assert study.stations["failed"].values.tolist() == [True, False]
+
+
+def test_the_csv_holds_the_tables_values_with_empty_cells_for_nan_and_no_error(tmp_path):
+    # read by the standard csv module, not the library that wrote it
+    with pytest.warns(StudyWarning):
+        study = sabotsep.sweep("hvp_009", {"solver.max_steps": [2, 100000]}, progress=False)
+    study.save(tmp_path / "s")
+    with open(tmp_path / "s" / "results.csv", newline="", encoding="utf-8") as f:
+        header, *rows = list(csv.reader(f))
+    frame = study.table
+    assert header == list(frame.columns) and len(rows) == len(frame)
+    nan_cells = 0
+    for i, row in enumerate(rows):
+        for name, cell in zip(header, row, strict=True):
+            value = frame[name].iloc[i]
+            if frame[name].dtype.kind == "f":
+                nan_cells += cell == ""
+                assert (cell == "" and np.isnan(value)) or float(cell) == value, (name, cell)
+            elif frame[name].dtype.kind == "i":
+                assert int(cell) == value
+            else:
+                assert cell == ("" if value is None else value)
+    assert nan_cells > 0  # the failed run's outputs
 
 
 # ---------------------------------------------------------------- folders

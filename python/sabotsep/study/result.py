@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from sabotsep.files import PYTHON, FolderOptions, OutputFolder, replacing, write_text
 from sabotsep.study.stations import station_names, stations_dataset
-from sabotsep.study.store import write_definition
+from sabotsep.study.store import write_csv, write_definition
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -127,7 +127,7 @@ class StudyResult:
         for path in (directory / f"{name}.parquet", directory / f"{name}.csv"):
             with replacing(path) as tmp:
                 if path.suffix == ".csv":
-                    self.table.to_csv(tmp, index=False)
+                    write_csv(self.table, tmp)
                 else:
                     self.table.to_parquet(tmp, index=False)
             paths.append(path)

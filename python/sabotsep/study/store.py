@@ -110,3 +110,24 @@ def assemble(chunks: list[pa.Table]) -> pd.DataFrame:
         if name in frame:
             frame[name] = frame[name].astype(object).where(frame[name].notna(), None)
     return frame.sort_values("run").reset_index(drop=True) if "run" in frame else frame
+
+
+def write_csv(frame: pd.DataFrame, path: str | Path) -> None:
+    """The study's table as CSV (docs/study.md): a header, one row per run,
+    each float in the fewest digits that read back to it, an empty cell for
+    a NaN or a missing text (as pandas writes them), text quoted. Arrow's
+    writer: the table of a 10,000-sample study is written in a tenth of the
+    time pandas takes, and the command waits for it (docs/performance.md)."""
+    import pyarrow.compute as pc
+    import pyarrow.csv as pcsv
+
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    columns = [
+        pc.if_else(pc.is_nan(c), None, c) if pa.types.is_floating(c.type) else c
+        for c in table.columns
+    ]
+    pcsv.write_csv(
+        pa.table(columns, names=table.column_names),
+        path,
+        pcsv.WriteOptions(quoting_style="needed"),
+    )
