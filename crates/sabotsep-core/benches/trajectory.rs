@@ -99,7 +99,12 @@ fn pieces(c: &mut Criterion) {
     let p = problem();
     let wind = Vector3::new(0.0, 200.0, -2590.0);
     c.bench_function("piece: free-flight surfaces", |b| {
-        b.iter(|| black_box(p.free_surfaces.load(p.newtonian, 0.6, black_box(&wind))))
+        b.iter(|| {
+            black_box(
+                p.free_surfaces
+                    .load(p.newtonian, 0.6, black_box(&wind), None),
+            )
+        })
     });
     c.bench_function("piece: scoop pressures", |b| {
         b.iter(|| {

@@ -119,10 +119,16 @@ impl NewtonianFlow {
     /// [`conical_strip`](Self::conical_strip) on a strip prepared (validated,
     /// its trigonometry and power integrals computed) once.
     pub fn prepared_strip(&self, strip: &PreparedStrip, az: &Azimuths) -> Load {
+        self.strip_on(strip, az, None)
+    }
+
+    /// [`prepared_strip`](Self::prepared_strip) on the held piece `held`
+    /// of [`wetted_arc_piece`] where given (model.md §3.9).
+    pub(crate) fn strip_on(&self, strip: &PreparedStrip, az: &Azimuths, held: Option<u64>) -> Load {
         let (sin_t, cos_t) = (strip.sin_theta, strip.cos_theta);
         let s = strip.strip.outward_sign;
         let (a, b, c) = self.strip_incidence(strip);
-        let j = wetted_arc_moments(a, b, c, az);
+        let j = wetted_arc_moments(a, b, c, az, held);
         let (r2, r3) = (strip.power(1), strip.power(2));
         // ∫ r (r sin θ − z cos θ) dr = ∫ r (r/sin θ − ζ cos θ) dr.
         let arm = r3 / sin_t - strip.zeta * cos_t * r2;
@@ -167,11 +173,9 @@ impl NewtonianFlow {
         if faces.is_empty() {
             return code;
         }
-        // The side planes' normals, as in `checked_side_faces`.
+        let (plus, minus) = side_normals(az);
         let wet = |n: Vector3<f64>| u64::from(self.wind.dot(&n) < 0.0);
-        let planes =
-            wet(Vector3::new(az.cos, -az.sin, 0.0)) + 2 * wet(Vector3::new(-az.cos, -az.sin, 0.0));
-        code.wrapping_mul(4) + planes
+        code.wrapping_mul(4) + wet(plus) + 2 * wet(minus)
     }
 
     /// Load on a cylindrical band (outer surface, normal ρ̂; underside,
@@ -183,10 +187,16 @@ impl NewtonianFlow {
 
     /// [`cylinder_band`](Self::cylinder_band) on a band already validated.
     pub fn checked_band(&self, band: &CylinderBand, az: &Azimuths) -> Load {
+        self.band_on(band, az, None)
+    }
+
+    /// [`checked_band`](Self::checked_band) on the held piece `held` of
+    /// [`wetted_arc_piece`] where given (model.md §3.9).
+    pub(crate) fn band_on(&self, band: &CylinderBand, az: &Azimuths, held: Option<u64>) -> Load {
         let CylinderBand { r, z0, z1, outward } = *band;
         let sigma = if outward { 1.0 } else { -1.0 };
         let (a, b, c) = self.band_incidence(band);
-        let j = wetted_arc_moments(a, b, c, az);
+        let j = wetted_arc_moments(a, b, c, az, held);
         let length = z1 - z0;
         let z_moment = 0.5 * (z1 - z0) * (z1 + z0);
         let f = -self.k * sigma * r;
@@ -240,18 +250,50 @@ impl NewtonianFlow {
 
     /// [`side_faces`](Self::side_faces) on faces already validated.
     pub fn checked_side_faces(&self, faces: &[SideFace], az: &Azimuths) -> Load {
+        self.side_faces_on(faces, az, None)
+    }
+
+    /// [`checked_side_faces`](Self::checked_side_faces) with each plane held
+    /// facing the wind or not (bit 1: the plane at +φo, bit 2: at −φo) where
+    /// `held` is given (model.md §3.9): a plane held facing it keeps
+    /// k (V·n̂)² past the wind's turning away from it (a polynomial in the
+    /// wind, continued smoothly), one held in its shadow keeps p∞.
+    pub(crate) fn side_faces_on(
+        &self,
+        faces: &[SideFace],
+        az: &Azimuths,
+        held: Option<u64>,
+    ) -> Load {
         let (sin_o, cos_o) = (az.sin, az.cos);
-        let n_plus = Vector3::new(cos_o, -sin_o, 0.0);
-        let n_minus = Vector3::new(-cos_o, -sin_o, 0.0);
+        let (n_plus, n_minus) = side_normals(az);
+        let pressure = |n: &Vector3<f64>, bit: u64| match held {
+            None => self.gauge_pressure(n),
+            Some(h) if h & bit != 0 => self.k * self.wind.dot(n).powi(2),
+            Some(_) => 0.0,
+        };
+        let (p_plus, p_minus) = (pressure(&n_plus, 1), pressure(&n_minus, 2));
         let mut total = Load::ZERO;
         for &SideFace { area, z, r } in faces {
             let c_plus = Vector3::new(r * sin_o, r * cos_o, z);
             let c_minus = Vector3::new(-r * sin_o, r * cos_o, z);
-            total += self.flat_face_unchecked(area, &c_plus, &n_plus);
-            total += self.flat_face_unchecked(area, &c_minus, &n_minus);
+            for (p, c, n) in [(p_plus, c_plus, n_plus), (p_minus, c_minus, n_minus)] {
+                let force = -p * area * n;
+                total += Load {
+                    force,
+                    moment: c.cross(&force),
+                };
+            }
         }
         total
     }
+}
+
+/// The outward normals of a petal's side planes at +φo and −φo.
+fn side_normals(az: &Azimuths) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(az.cos, -az.sin, 0.0),
+        Vector3::new(-az.cos, -az.sin, 0.0),
+    )
 }
 
 /// The azimuth range [−φo, φo] of a petal with the sine and cosine of its
@@ -303,8 +345,13 @@ pub fn validate_side_face(face: &SideFace) -> Result<(), NewtonianError> {
 }
 
 /// ∫ g² {1, sin φ, cos φ} dφ over {φ ∈ [−φo, φo] : g(φ) < 0} for
-/// g = a + b sin φ + c cos φ (model.md §6.2, "wetted arcs").
-fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths) -> ArcMoments {
+/// g = a + b sin φ + c cos φ (model.md §6.2, "wetted arcs"); on the piece
+/// `held` of [`wetted_arc_piece`] continued where given and continuable
+/// ([`held_arc_moments`], model.md §3.9).
+fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths, held: Option<u64>) -> ArcMoments {
+    if let Some(moments) = held.and_then(|piece| held_arc_moments(a, b, c, az, piece)) {
+        return moments;
+    }
     let phi_o = az.phi_o;
     // Air speeds are far from overflow: no need for hypot's care.
     let amp = (b * b + c * c).sqrt();
@@ -331,15 +378,94 @@ fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths) -> ArcMoments {
     total
 }
 
+/// The pieces of [`wetted_arc_piece`] (model.md §3.9).
+const DRY: u64 = 0;
+const WET: u64 = 1;
+/// Both ends dry, the wetted arc inside the range.
+const ARC: u64 = 2;
+/// Both ends dry, the wetted arc outside the range: dry, as `DRY`.
+const ARC_OUTSIDE: u64 = 3;
+const WET_AT_LOW_END: u64 = 4;
+const WET_AT_HIGH_END: u64 = 8;
+/// Both ends wet, the dry arc outside the range: wetted all over, as `WET`.
+const BOTH_ENDS: u64 = 2 + WET_AT_LOW_END + WET_AT_HIGH_END;
+/// Both ends wet, the dry arc inside the range: two wetted intervals.
+const SPLIT: u64 = BOTH_ENDS + 1;
+
 /// The piece of [`wetted_arc_moments`] for g = a + b sin φ + c cos φ: 0 dry,
-/// 1 wet all over, or an arc with its own ends inside (−φo, φo), 2 plus a
-/// bit for each end of the range where g < 0 (the arc reaches it, clamped).
+/// 1 wet all over, or, where g has roots, 2 plus a bit for each end of the
+/// range where g < 0 (the wetted arc reaches it, clamped). With both ends
+/// dry, 3 where the wetted arc (centred on atan2(−b, −c), where g is least)
+/// lies outside the range; with both ends wet, 15 where the dry arc
+/// (centred on atan2(b, c)) lies inside it, splitting the wetted part in two.
 fn wetted_arc_piece(a: f64, b: f64, c: f64, az: &Azimuths) -> u64 {
     if (b * b + c * c).sqrt() <= a.abs() {
-        return u64::from(a < 0.0);
+        return if a < 0.0 { WET } else { DRY };
     }
     let wet_at = |(sin, cos): (f64, f64)| u64::from(a + b * sin + c * cos < 0.0);
-    2 + 4 * wet_at((-az.sin, az.cos)) + 8 * wet_at((az.sin, az.cos))
+    let piece = ARC
+        + WET_AT_LOW_END * wet_at((-az.sin, az.cos))
+        + WET_AT_HIGH_END * wet_at((az.sin, az.cos));
+    match piece {
+        ARC if (-b).atan2(-c).abs() >= az.phi_o => ARC_OUTSIDE,
+        BOTH_ENDS if b.atan2(c).abs() < az.phi_o => SPLIT,
+        _ => piece,
+    }
+}
+
+/// The moments of [`wetted_arc_moments`] on piece `piece`, continued past
+/// its switches (model.md §3.9): each interval keeps its ends, a range end
+/// ±φo or a root of g (the one nearest the range, so that a root moving out
+/// of it continues), and ∫ g² runs between them whatever the sign of g
+/// there. `None` where the piece's ends are roots and g has none (A ≤ |a|):
+/// nothing continues such a piece.
+fn held_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths, piece: u64) -> Option<ArcMoments> {
+    let phi_o = az.phi_o;
+    let mut total = ArcMoments::default();
+    match piece {
+        DRY | ARC_OUTSIDE => return Some(total),
+        WET | BOTH_ENDS => {
+            add_interval(&mut total, a, b, c, -phi_o, phi_o, az);
+            return Some(total);
+        }
+        _ => {}
+    }
+    let amp = (b * b + c * c).sqrt();
+    if amp <= a.abs() {
+        return None;
+    }
+    let centre = (-b).atan2(-c);
+    let half_width = std::f64::consts::PI - (-a / amp).acos();
+    let lo = nearest_to_range(centre - half_width, phi_o);
+    let hi = nearest_to_range(centre + half_width, phi_o);
+    let ends = match (piece & WET_AT_LOW_END != 0, piece & WET_AT_HIGH_END != 0) {
+        (false, false) => [(lo, hi), (0.0, 0.0)],
+        (true, false) => [(-phi_o, hi), (0.0, 0.0)],
+        (false, true) => [(lo, phi_o), (0.0, 0.0)],
+        (true, true) => [(-phi_o, hi), (lo, phi_o)],
+    };
+    for (from, to) in ends.into_iter().filter(|(from, to)| from != to) {
+        add_interval(&mut total, a, b, c, from, to, az);
+    }
+    Some(total)
+}
+
+/// The angle φ + 2πk nearest the range [−φo, φo].
+fn nearest_to_range(phi: f64, phi_o: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let distance = |x: f64| (x.abs() - phi_o).max(0.0);
+    [phi - two_pi, phi, phi + two_pi]
+        .into_iter()
+        .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
+        .expect("three candidates")
+}
+
+/// Whether a held evaluation continues arc piece `from` to the state on
+/// `to` (model.md §3.9): a piece bounded by roots of g needs them, and a
+/// dry or wet-all-over arc at `to` may have none.
+pub(crate) fn arc_holds_across(from: u64, to: u64) -> bool {
+    let bounded_by_roots = !matches!(from, DRY | WET | ARC_OUTSIDE | BOTH_ENDS);
+    !(bounded_by_roots && matches!(to, DRY | WET))
 }
 
 fn add_interval(total: &mut ArcMoments, a: f64, b: f64, c: f64, lo: f64, hi: f64, az: &Azimuths) {
@@ -376,6 +502,7 @@ fn arc_antiderivative(a: f64, b: f64, c: f64, phi: f64, (s, k): (f64, f64)) -> A
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn antiderivative_differentiates_back() {
@@ -392,6 +519,141 @@ mod tests {
             assert!((d(|m| m.sin) - g * g * phi.sin()).abs() < 1e-8);
             assert!((d(|m| m.cos) - g * g * phi.cos()).abs() < 1e-8);
         }
+    }
+
+    /// g = a + b sin φ + c cos φ's roots where it enters (−) and leaves (+)
+    /// its wetted part, found by bisection on a grid over [−2π, 2π]: not the
+    /// closed form's acos and atan2.
+    fn roots_by_bisection(a: f64, b: f64, c: f64) -> (Vec<f64>, Vec<f64>) {
+        let g = |phi: f64| a + b * phi.sin() + c * phi.cos();
+        let (mut entering, mut leaving) = (Vec::new(), Vec::new());
+        let n = 40_000;
+        let at = |i: usize| -2.0 * PI + 4.0 * PI * i as f64 / n as f64;
+        for i in 0..n {
+            let (mut lo, mut hi) = (at(i), at(i + 1));
+            let (g_lo, g_hi) = (g(lo), g(hi));
+            if (g_lo < 0.0) == (g_hi < 0.0) {
+                continue;
+            }
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if (g(mid) < 0.0) == (g_lo < 0.0) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let root = 0.5 * (lo + hi);
+            if g_lo >= 0.0 {
+                entering.push(root)
+            } else {
+                leaving.push(root)
+            }
+        }
+        (entering, leaving)
+    }
+
+    /// ∫ g² {1, sin, cos} from `lo` to `hi` (signed) by composite Simpson.
+    fn simpson(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> [f64; 3] {
+        let n = 20_000;
+        let h = (hi - lo) / n as f64;
+        let mut sum = [0.0; 3];
+        for i in 0..=n {
+            let phi = lo + h * i as f64;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            let g = a + b * phi.sin() + c * phi.cos();
+            let f = [g * g, g * g * phi.sin(), g * g * phi.cos()];
+            for k in 0..3 {
+                sum[k] += w * f[k] * h / 3.0;
+            }
+        }
+        sum
+    }
+
+    #[test]
+    fn a_held_arc_is_its_pieces_integral_continued_past_the_switch() {
+        // Pairs of nearby (a, b, c) on different pieces: the held moments at
+        // the second are ∫ g² over the first piece's intervals, each end
+        // kept as it was (a range end, or the root of g nearest the range),
+        // by quadrature with roots found by bisection. Where the rule says
+        // the piece does not continue, the held formula has no roots.
+        let az = Azimuths::new(0.7).unwrap();
+        let distance = |x: f64| (x.abs() - az.phi_o).max(0.0);
+        let nearest = |roots: &[f64]| {
+            roots
+                .iter()
+                .copied()
+                .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
+        };
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut checked, mut refused) = (0, 0);
+        for _ in 0..20_000 {
+            let (a0, b0, c0) = (uniform(), uniform(), uniform());
+            let step = 0.05;
+            let (a1, b1, c1) = (
+                a0 + step * uniform(),
+                b0 + step * uniform(),
+                c0 + step * uniform(),
+            );
+            let (from, to) = (
+                wetted_arc_piece(a0, b0, c0, &az),
+                wetted_arc_piece(a1, b1, c1, &az),
+            );
+            if from == to {
+                continue;
+            }
+            let held = held_arc_moments(a1, b1, c1, &az, from);
+            if !arc_holds_across(from, to) {
+                refused += 1;
+                assert!(held.is_none(), "{from} -> {to}: continued without roots");
+                continue;
+            }
+            let held = held.unwrap_or_else(|| panic!("{from} -> {to}: not continued"));
+            let (entering, leaving) = roots_by_bisection(a1, b1, c1);
+            let (lo, hi) = (nearest(&entering), nearest(&leaving));
+            let o = az.phi_o;
+            let intervals = match from {
+                DRY | ARC_OUTSIDE => vec![],
+                WET | BOTH_ENDS => vec![(-o, o)],
+                ARC => vec![(lo.unwrap(), hi.unwrap())],
+                6 => vec![(-o, hi.unwrap())],
+                10 => vec![(lo.unwrap(), o)],
+                SPLIT => vec![(-o, hi.unwrap()), (lo.unwrap(), o)],
+                other => panic!("piece {other}"),
+            };
+            let mut want = [0.0; 3];
+            for (x, y) in intervals {
+                let q = simpson(a1, b1, c1, x, y);
+                for k in 0..3 {
+                    want[k] += q[k];
+                }
+            }
+            let got = [held.one, held.sin, held.cos];
+            let scale = want.iter().map(|w| w.abs()).fold(1e-3, f64::max);
+            for k in 0..3 {
+                assert!(
+                    (got[k] - want[k]).abs() <= 1e-9 * scale,
+                    "{from} -> {to} at ({a1}, {b1}, {c1}): {got:?} vs {want:?}"
+                );
+            }
+            checked += 1;
+        }
+        assert!(
+            checked > 500 && refused > 20,
+            "checked {checked}, refused {refused}"
+        );
     }
 
     #[test]

@@ -11,7 +11,7 @@ use super::problem::{AsymmetricInputs, Problem};
 use super::symmetric::{free_scales, options, spring_stations};
 use super::trajectory::{rest_to_inertial, EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
-use crate::aero::branch::{self, HeldPieces};
+use crate::aero::branch::HeldPieces;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
 use crate::dynamics::contact::ContactModel;
@@ -157,28 +157,30 @@ struct RegimeLoads {
     branch: u64,
 }
 
-/// `held`: the interaction load's pieces kept through a step (model.md §3.9).
+/// `held`: the token of the pieces kept through a step (model.md §3.9).
 fn petal_loads(
     p: &Problem,
     s: &BodyState,
     rod: &RodAxis,
     regime: Regime,
-    held: Option<&HeldPieces>,
+    held: Option<u64>,
 ) -> Result<RegimeLoads, AeroError> {
     if regime == Regime::FreeFlight {
+        let (acting, actual) = petal::acting(p, regime, s, held)?;
         return Ok(RegimeLoads {
-            acting: petal::newtonian_cg(p, s)?,
+            acting,
             underside: None,
             switch_margin: f64::NAN,
             interaction_fy: f64::NAN,
-            branch: petal::branch(p, regime, s)?,
+            branch: actual.map_or_else(|| petal::branch(p, regime, s), Ok)?,
         });
     }
+    let pieces = held.and_then(HeldPieces::of_token);
     let interaction = p.interaction.load(
         &p.interaction_surfaces,
         &p.flow,
         &interaction_pose(p, s, rod),
-        held,
+        pieces.as_ref(),
     )?;
     let acting = interaction.load.moved(&Vector3::zeros(), &p.geometry.cg);
     Ok(RegimeLoads {
@@ -422,9 +424,13 @@ impl<'a> AsymmetricSystem<'a> {
                 None => (Vec::with_capacity(y.len()), None),
             };
             let e = self.compute(y, reuse)?;
-            let left = e.petals.iter().zip(&self.held_tokens).any(|(pe, held)| {
-                held.is_some_and(|token| branch::leaves_held(token, pe.loads.branch))
-            });
+            let left = (e.petals.iter().zip(&self.held_tokens).zip(&self.modes)).any(
+                |((pe, held), mode)| {
+                    held.is_some_and(|token| {
+                        petal::leaves_held(mode.regime, token, pe.loads.branch)
+                    })
+                },
+            );
             if left && self.left_held.is_none_or(|l| t < l) {
                 self.left_held = Some(t);
             }
@@ -457,9 +463,8 @@ impl<'a> AsymmetricSystem<'a> {
     fn margin_alone(&self, y: &[f64], k: usize) -> Result<f64, RhsError> {
         let s = self.petal_state(y, k).map_err(rhs_err)?;
         let rod = self.rod_state(y).map_err(rhs_err)?;
-        let pieces = self.held_tokens[k].and_then(HeldPieces::of_token);
         let axis = self.rod_axis(&rod, k);
-        let loads = petal_loads(self.p, &s, &axis, Regime::Interaction, pieces.as_ref())
+        let loads = petal_loads(self.p, &s, &axis, Regime::Interaction, self.held_tokens[k])
             .map_err(rhs_err)?;
         switch_margin(self.p, &s, &loads.acting)
     }
@@ -506,8 +511,8 @@ impl<'a> AsymmetricSystem<'a> {
             let rk = self.rest[k];
             let axis = self.rod_axis(&rod, k);
             let mode = self.modes[k];
-            let pieces = self.held_tokens[k].and_then(HeldPieces::of_token);
-            let loads = petal_loads(p, &s, &axis, mode.regime, pieces.as_ref()).map_err(rhs_err)?;
+            let loads =
+                petal_loads(p, &s, &axis, mode.regime, self.held_tokens[k]).map_err(rhs_err)?;
             let act = loads.acting;
             let att = rk * s.attitude.to_rotation_matrix().into_inner();
             let x_n = rk * s.position + station;
@@ -712,21 +717,17 @@ impl OdeSystem for AsymmetricSystem<'_> {
         Some(self.petal_branch(y, part).unwrap_or(u64::MAX))
     }
 
-    /// A petal in the interaction region holds its pieces (model.md §3.9);
-    /// Newtonian free flight holds none.
+    /// Each petal holds its load's pieces through a step (model.md §3.9).
     fn hold_branches(&mut self, tokens: Option<&[u64]>) {
-        let modes = &self.modes;
         for (k, held) in self.held_tokens.iter_mut().enumerate() {
-            *held = tokens
-                .filter(|_| modes[k].regime == Regime::Interaction)
-                .map(|t| t[k]);
+            *held = tokens.map(|t| t[k]);
         }
         // An evaluation on other pieces is not this one's.
         self.cache = None;
     }
 
     fn holds_across(&self, part: usize, from: u64, to: u64) -> bool {
-        self.modes[part].regime == Regime::Interaction && branch::holds_across(from, to)
+        petal::holds_across(self.p, self.modes[part].regime, from, to)
     }
 
     fn left_held_branch(&mut self) -> Option<f64> {

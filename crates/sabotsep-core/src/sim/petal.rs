@@ -5,7 +5,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use super::problem::Problem;
 use super::trajectory::Regime;
-use crate::aero::branch::HeldPieces;
+use crate::aero::branch::{self as interaction_branch, HeldPieces};
 use crate::aero::interaction::{InteractionLoad, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
 use crate::dynamics::state::{BodyState, Placement};
@@ -139,11 +139,43 @@ pub fn interaction_cg(
 
 /// The free-flight (Newtonian) load about the cg (model.md §6.5).
 pub fn newtonian_cg(problem: &Problem, s: &impl Placement) -> Result<Load, AeroError> {
+    newtonian_cg_on(problem, s, None)
+}
+
+/// [`newtonian_cg`] on the shadowing pieces of the token `held` where
+/// given, continued past their switches (model.md §3.9).
+fn newtonian_cg_on(
+    problem: &Problem,
+    s: &impl Placement,
+    held: Option<u64>,
+) -> Result<Load, AeroError> {
     let wind = wind_body(problem, s);
-    let load = problem
-        .free_surfaces
-        .load(problem.newtonian, problem.flow.free.density, &wind)?;
+    let load =
+        problem
+            .free_surfaces
+            .load(problem.newtonian, problem.flow.free.density, &wind, held)?;
     Ok(load.moved(&Vector3::zeros(), &problem.geometry.cg))
+}
+
+/// Whether a held evaluation continues a regime's load smoothly from
+/// branch `from` across the switch to `to` (model.md §3.9): the interaction
+/// load's kinks (`aero::branch::holds_across`) or the Newtonian shadowing's
+/// (`FreeFlightSurfaces::holds_across`).
+pub fn holds_across(problem: &Problem, regime: Regime, from: u64, to: u64) -> bool {
+    match regime {
+        Regime::Interaction => interaction_branch::holds_across(from, to),
+        Regime::FreeFlight => problem.free_surfaces.holds_across(from, to),
+    }
+}
+
+/// Whether a state on branch `actual` is off the pieces a held evaluation
+/// keeps from branch `held` (model.md §3.9): some of the interaction
+/// load's (`aero::branch::leaves_held`), any of the Newtonian load's.
+pub fn leaves_held(regime: Regime, held: u64, actual: u64) -> bool {
+    match regime {
+        Regime::Interaction => interaction_branch::leaves_held(held, actual),
+        Regime::FreeFlight => held != u64::MAX && held != actual,
+    }
 }
 
 /// Which smooth piece of a regime's load formulas the petal is on
@@ -168,21 +200,27 @@ pub fn branch(problem: &Problem, regime: Regime, s: &impl Placement) -> Result<u
     }
 }
 
-/// The load of one regime about the cg: only that model is evaluated; in
-/// the interaction region also the token of the branch the state is on
-/// (model.md §3.9).
+/// The load of one regime about the cg, on the pieces of the token `held`
+/// where given (model.md §3.9): only that model is evaluated; in the
+/// interaction region also the token of the branch the state is on (free
+/// flight's is read only where a hold needs it, `branch`).
 pub fn acting(
     problem: &Problem,
     regime: Regime,
     s: &impl Placement,
-    held: Option<&HeldPieces>,
+    held: Option<u64>,
 ) -> Result<(Load, Option<u64>), AeroError> {
     match regime {
         Regime::Interaction => {
-            let (interaction, load) = interaction_cg(problem, s, held)?;
+            let pieces = held.and_then(HeldPieces::of_token);
+            let (interaction, load) = interaction_cg(problem, s, pieces.as_ref())?;
             Ok((load, Some(interaction.branch.token())))
         }
-        Regime::FreeFlight => Ok((newtonian_cg(problem, s)?, None)),
+        Regime::FreeFlight => {
+            let load = newtonian_cg_on(problem, s, held)?;
+            let actual = held.map(|_| branch(problem, regime, s)).transpose()?;
+            Ok((load, actual))
+        }
     }
 }
 

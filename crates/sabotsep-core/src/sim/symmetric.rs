@@ -9,7 +9,7 @@ use super::petal;
 use super::problem::Problem;
 use super::trajectory::{EventRecord, Regime, RunLog, Sample, Trajectory};
 use super::Outcome;
-use crate::aero::branch::{self, HeldPieces};
+use crate::aero::branch::HeldPieces;
 use crate::dynamics::contact::{hinge_reaction, ContactModel};
 use crate::dynamics::planar::PlanarBody;
 use crate::dynamics::rigid_body::{derivative_of_checked, renormalise};
@@ -174,11 +174,10 @@ impl<'a> FreePhase<'a> {
         &self,
         body: &impl Placement,
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64, bool), RhsError> {
-        let pieces = self.held.and_then(HeldPieces::of_token);
         let (load, branch) =
-            petal::acting(self.p, self.regime, body, pieces.as_ref()).map_err(rhs_err)?;
+            petal::acting(self.p, self.regime, body, self.held).map_err(rhs_err)?;
         let off_held = match (self.held, branch) {
-            (Some(token), Some(actual)) => branch::leaves_held(token, actual),
+            (Some(token), Some(actual)) => petal::leaves_held(self.regime, token, actual),
             _ => false,
         };
         let force = body.to_inertial(&load.force);
@@ -284,16 +283,13 @@ impl OdeSystem for FreePhase<'_> {
         Some(branch.unwrap_or(u64::MAX))
     }
 
-    /// In the interaction region the load holds its pieces (model.md
-    /// §3.9); Newtonian free flight holds none.
+    /// The load holds its pieces through a step (model.md §3.9).
     fn hold_branches(&mut self, tokens: Option<&[u64]>) {
-        self.held = tokens
-            .filter(|_| self.regime == Regime::Interaction)
-            .map(|t| t[0]);
+        self.held = tokens.map(|t| t[0]);
     }
 
     fn holds_across(&self, _part: usize, from: u64, to: u64) -> bool {
-        self.regime == Regime::Interaction && branch::holds_across(from, to)
+        petal::holds_across(self.p, self.regime, from, to)
     }
 
     fn left_held_branch(&mut self) -> Option<f64> {
