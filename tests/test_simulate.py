@@ -31,10 +31,12 @@ def test_the_symmetric_discard_is_the_asymmetric_one_with_nothing_to_break_it():
     # Two formulations (model.md §7.1, one petal on a rod held on its path;
     # §7.6, four petals on a free rod, each integrated in its own frame and
     # coupled through the rod's contact solve): with identical petals and
-    # the frictionless contact the four move as the one, to the tolerance
-    # (the steps differ), and alike to rounding; the rod stays on its path.
-    # A petal released 10 µs late breaks the symmetry and moves the rod.
-    over = {"models.contact": "frictionless"}
+    # the frictionless contact the four move as the one, to ten times the
+    # tolerance (the steps differ; at the cases' 1e-5 each formulation's own
+    # error reaches 1.5e-5, docs/model.md §3.9, so a tighter one is asked),
+    # and alike to rounding; the rod stays on its path. A petal released
+    # 10 µs late breaks the symmetry and moves the rod.
+    over = {"models.contact": "frictionless", "solver.rtol": 1e-8, "solver.atol": 1e-11}
     symmetric = sabotsep.simulate("hvp_009", over)
     asymmetric = sabotsep.simulate("hvp_009", {**over, "simulation.discard": "asymmetric"})
     assert symmetric.error is None and asymmetric.error is None
@@ -43,7 +45,7 @@ def test_the_symmetric_discard_is_the_asymmetric_one_with_nothing_to_break_it():
         petal = asymmetric.body(f"petal{k}")
         assert petal["t_s"].iloc[-1] == one["t_s"].iloc[-1]
         for column in ("r_m", "alpha_deg"):
-            assert petal[column].iloc[-1] == pytest.approx(one[column].iloc[-1], rel=1e-5)
+            assert petal[column].iloc[-1] == pytest.approx(one[column].iloc[-1], rel=1e-7)
             first = asymmetric.body("petal1")[column].iloc[-1]
             assert petal[column].iloc[-1] == pytest.approx(first, rel=1e-12)
     assert asymmetric.summary["rod_jump_angle_rad"] < 1e-12
