@@ -19,21 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.4): revision ef06d27, the
+# The previous version (docs/performance.md §1.0.5): revision 8f3e186, the
 # last stop that landed, installed in its own environment and run by this
-# script (--samples 2000) on the machine of the figures in §1.0.4,
-# alternating with this tree: its median run of three. s for 10,000
-# samples scaled from 2,000. The machine's speed moves by a fifth within
-# minutes.
+# script (10,000 samples) on the machine of the figures in §1.0.5,
+# alternating with this tree: its median run of three. The machine's speed
+# moves by a fifth within minutes.
 PREVIOUS = {
-    "command wall": 27.04,
-    "imports (case, study)": 0.51,
-    "case": 0.01,
-    "draws": 0.17,
-    "problem JSON": 0.22,
-    "core batch, 2 threads": 23.79,
-    "statistics": 0.12,
-    "convergence figure": 0.78,
+    "command wall": 20.87,
+    "imports (case, study)": 0.43,
+    "case": 0.00,
+    "draws": 0.15,
+    "problem JSON": 0.21,
+    "core batch, 2 threads": 17.15,
+    "statistics": 0.15,
+    "convergence figure": 0.87,
 }
 TARGET_S = 20.0
 
