@@ -74,7 +74,8 @@ from sabotsep.case import CaseWarning, load_case
 from sabotsep.study import CasePatcher, Perturbation
 from sabotsep.study.executors import ThreadExecutor, run_chunk
 from sabotsep.study.montecarlo import sample_rows
-from sabotsep.study.run import DEFAULT_STATIONS_M, Study, run_study
+from sabotsep.study.defaults import DEFAULT_STATIONS_M
+from sabotsep.study.run import Study, run_study
 
 runs = int(sys.argv[1])
 warnings.simplefilter("ignore", CaseWarning)

@@ -42,9 +42,10 @@ def phases(samples: int) -> dict[str, float]:
     start = time.perf_counter()
     from sabotsep.case import CaseWarning, load_case
     from sabotsep.study import CasePatcher, default_perturbations
+    from sabotsep.study.defaults import DEFAULT_STATIONS_M
     from sabotsep.study.executors import run_chunk
     from sabotsep.study.montecarlo import monte_carlo_case, sample_rows
-    from sabotsep.study.run import DEFAULT_STATIONS_M, Study
+    from sabotsep.study.run import Study
 
     warnings.simplefilter("ignore", CaseWarning)
     out = {"imports (case, study)": time.perf_counter() - start}

@@ -14,9 +14,10 @@ import warnings
 from sabotsep import _core
 from sabotsep.case import CaseWarning, load_case
 from sabotsep.study import CasePatcher, Perturbation, default_perturbations
+from sabotsep.study.defaults import DEFAULT_STATIONS_M
 from sabotsep.study.executors import DaskExecutor, ThreadExecutor
 from sabotsep.study.montecarlo import monte_carlo_case, sample_rows
-from sabotsep.study.run import DEFAULT_STATIONS_M, Study, run_study
+from sabotsep.study.run import Study, run_study
 
 SYMMETRIC_RUNS = 10_000
 SCALING_RUNS = 2_000

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -384,3 +386,23 @@ def test_messages_name_the_python_arguments_not_the_flags():
         with pytest.raises(StudyError) as refused:
             call()
         assert "--" not in str(refused.value), str(refused.value)
+
+
+def test_the_command_line_and_the_functions_share_their_defaults(tmp_path):
+    # a Monte Carlo without --chunk and --station is the function's default study
+    argv = ["montecarlo", "hvp_009", "--samples", "2", "--seed", "1", "--discard", "symmetric"]
+    assert main([*argv, "--out", str(tmp_path / "mc"), "-q"]) == 0
+    written = json.loads((tmp_path / "mc" / "study.json").read_text())
+    study = sabotsep.montecarlo("hvp_009", samples=2, seed=1, discard="symmetric", progress=False)
+    for key in ("chunk_size", "stations_m"):
+        assert written[key] == study.definition[key]
+    # and the command line's options read them without loading pandas
+    code = (
+        "import sys, contextlib, io\n"
+        "from sabotsep.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):\n"
+        "    main(['montecarlo', '--help'])\n"
+        "print('pandas' in sys.modules)\n"
+    )
+    shown = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert shown.stdout.split() == ["False"]

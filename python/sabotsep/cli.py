@@ -209,6 +209,9 @@ def duration(text: str) -> float:
 
 def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> None:
     """The sweep, montecarlo and plot subcommands (docs/study.md)."""
+    from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_STATIONS_M
+
+    stations = ", ".join(f"{d:g}" for d in DEFAULT_STATIONS_M)
 
     def scale_out(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("--out", type=Path, required=True, help="output directory")
@@ -235,7 +238,10 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
             help="give up on an unreachable scheduler after this long (default 10 s)",
         )
         sub.add_argument(
-            "--chunk", type=positive_int("--chunk"), default=64, help="runs per chunk (default 64)"
+            "--chunk",
+            type=positive_int("--chunk"),
+            default=DEFAULT_CHUNK,
+            help=f"runs per chunk (default {DEFAULT_CHUNK})",
         )
         sub.add_argument("--resume", action="store_true", help="continue a stopped study")
         sub.add_argument(
@@ -245,7 +251,7 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
             action="append",
             metavar="DISTANCE",
             help="downrange distance for displacement outputs, e.g. --station 3m "
-            "(a bare number is metres; repeatable; default 1, 2, 4 m)",
+            f"(a bare number is metres; repeatable; default {stations} m)",
         )
 
     sweep = commands.add_parser("sweep", help="run a design over case fields")

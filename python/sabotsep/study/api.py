@@ -19,6 +19,7 @@ from typing import Any
 
 from sabotsep.case import Case, load_case
 from sabotsep.files import COMMAND_LINE, PYTHON, FolderOptions, OutputFolder
+from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_STATIONS_M
 from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, option, parse_vary
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 from sabotsep.study.result import (
@@ -29,7 +30,7 @@ from sabotsep.study.result import (
     StudyResult,
     StudyWarning,
 )
-from sabotsep.study.run import DEFAULT_CHUNK, DEFAULT_STATIONS_M, Study, run_study
+from sabotsep.study.run import Study, run_study
 from sabotsep.study.store import ChunkStore
 from sabotsep.units import format_quantity, is_pint_quantity
 

@@ -14,12 +14,11 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_STATIONS_M
 from sabotsep.study.executors import Columns, ThreadExecutor
 from sabotsep.study.paths import CasePatcher, StudyError
 from sabotsep.study.store import TEXT_COLUMNS, ChunkStore, MemoryStore
 
-DEFAULT_STATIONS_M = (1.0, 2.0, 4.0)
-DEFAULT_CHUNK = 64
 # The error kind of a row the case layer refused (the core's kinds are the
 # others: invalid_field, flow_model, run, ...).
 ROW_REFUSED = "case_refused"

@@ -1,0 +1,8 @@
+"""A study's defaults, in one place for the study functions and the command
+line's options and help (docs/study.md). Imports nothing, so the command
+line reads them without loading the study's libraries."""
+
+# Downrange stations of the per-station outputs, m.
+DEFAULT_STATIONS_M = (1.0, 2.0, 4.0)
+# Runs per chunk: the unit of storage, of --resume and of a worker's task.
+DEFAULT_CHUNK = 64
