@@ -578,19 +578,12 @@ mod tests {
 
     #[test]
     fn a_held_arc_is_its_pieces_integral_continued_past_the_switch() {
-        // Pairs of nearby (a, b, c) on different pieces: the held moments at
-        // the second are ∫ g² over the first piece's intervals, each end
-        // kept as it was (a range end, or the root of g nearest the range),
-        // by quadrature with roots found by bisection. Where the rule says
-        // the piece does not continue, the held formula has no roots.
-        let az = Azimuths::new(0.7).unwrap();
-        let distance = |x: f64| (x.abs() - az.phi_o).max(0.0);
-        let nearest = |roots: &[f64]| {
-            roots
-                .iter()
-                .copied()
-                .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
-        };
+        // Pairs of nearby (a, b, c) on different pieces, for petals of four
+        // to two per sabot and narrower: the held moments at the second are
+        // ∫ g² over the first piece's intervals, each end kept as it was (a
+        // range end, or the root of g nearest the range), by quadrature with
+        // roots found by bisection. Where the rule says the piece does not
+        // continue, the held formula has no roots. Every piece is held once.
         let mut rng = 0x2545_f491_4f6c_dd1du64;
         let mut uniform = || {
             rng ^= rng << 13;
@@ -599,61 +592,75 @@ mod tests {
             (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
         };
         let (mut checked, mut refused) = (0, 0);
-        for _ in 0..20_000 {
-            let (a0, b0, c0) = (uniform(), uniform(), uniform());
-            let step = 0.05;
-            let (a1, b1, c1) = (
-                a0 + step * uniform(),
-                b0 + step * uniform(),
-                c0 + step * uniform(),
-            );
-            let (from, to) = (
-                wetted_arc_piece(a0, b0, c0, &az),
-                wetted_arc_piece(a1, b1, c1, &az),
-            );
-            if from == to {
-                continue;
-            }
-            let held = held_arc_moments(a1, b1, c1, &az, from);
-            if !arc_holds_across(from, to) {
-                refused += 1;
-                assert!(held.is_none(), "{from} -> {to}: continued without roots");
-                continue;
-            }
-            let held = held.unwrap_or_else(|| panic!("{from} -> {to}: not continued"));
-            let (entering, leaving) = roots_by_bisection(a1, b1, c1);
-            let (lo, hi) = (nearest(&entering), nearest(&leaving));
-            let o = az.phi_o;
-            let intervals = match from {
-                DRY | ARC_OUTSIDE => vec![],
-                WET | BOTH_ENDS => vec![(-o, o)],
-                ARC => vec![(lo.unwrap(), hi.unwrap())],
-                6 => vec![(-o, hi.unwrap())],
-                10 => vec![(lo.unwrap(), o)],
-                SPLIT => vec![(-o, hi.unwrap()), (lo.unwrap(), o)],
-                other => panic!("piece {other}"),
+        let mut held_pieces = std::collections::BTreeSet::new();
+        for phi_o in [0.3, 0.7, 1.2, std::f64::consts::FRAC_PI_2] {
+            let az = Azimuths::new(phi_o).unwrap();
+            let distance = |x: f64| (x.abs() - phi_o).max(0.0);
+            let nearest = |roots: &[f64]| {
+                roots
+                    .iter()
+                    .copied()
+                    .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
             };
-            let mut want = [0.0; 3];
-            for (x, y) in intervals {
-                let q = simpson(a1, b1, c1, x, y);
-                for k in 0..3 {
-                    want[k] += q[k];
-                }
-            }
-            let got = [held.one, held.sin, held.cos];
-            let scale = want.iter().map(|w| w.abs()).fold(1e-3, f64::max);
-            for k in 0..3 {
-                assert!(
-                    (got[k] - want[k]).abs() <= 1e-9 * scale,
-                    "{from} -> {to} at ({a1}, {b1}, {c1}): {got:?} vs {want:?}"
+            for _ in 0..8_000 {
+                let (a0, b0, c0) = (uniform(), uniform(), uniform());
+                let step = 0.05;
+                let (a1, b1, c1) = (
+                    a0 + step * uniform(),
+                    b0 + step * uniform(),
+                    c0 + step * uniform(),
                 );
+                let (from, to) = (
+                    wetted_arc_piece(a0, b0, c0, &az),
+                    wetted_arc_piece(a1, b1, c1, &az),
+                );
+                if from == to {
+                    continue;
+                }
+                let held = held_arc_moments(a1, b1, c1, &az, from);
+                if !arc_holds_across(from, to) {
+                    refused += 1;
+                    assert!(held.is_none(), "{from} -> {to}: continued without roots");
+                    continue;
+                }
+                let held = held.unwrap_or_else(|| panic!("{from} -> {to}: not continued"));
+                let (entering, leaving) = roots_by_bisection(a1, b1, c1);
+                let (lo, hi) = (nearest(&entering), nearest(&leaving));
+                let o = phi_o;
+                let intervals = match from {
+                    DRY | ARC_OUTSIDE => vec![],
+                    WET | BOTH_ENDS => vec![(-o, o)],
+                    ARC => vec![(lo.unwrap(), hi.unwrap())],
+                    6 => vec![(-o, hi.unwrap())],
+                    10 => vec![(lo.unwrap(), o)],
+                    SPLIT => vec![(-o, hi.unwrap()), (lo.unwrap(), o)],
+                    other => panic!("piece {other}"),
+                };
+                let mut want = [0.0; 3];
+                for (x, y) in intervals {
+                    let q = simpson(a1, b1, c1, x, y);
+                    for k in 0..3 {
+                        want[k] += q[k];
+                    }
+                }
+                let got = [held.one, held.sin, held.cos];
+                let scale = want.iter().map(|w| w.abs()).fold(1e-3, f64::max);
+                for k in 0..3 {
+                    assert!(
+                        (got[k] - want[k]).abs() <= 1e-9 * scale,
+                        "φo {phi_o}, {from} -> {to} at ({a1}, {b1}, {c1}): {got:?} vs {want:?}"
+                    );
+                }
+                held_pieces.insert(from);
+                checked += 1;
             }
-            checked += 1;
         }
         assert!(
-            checked > 500 && refused > 20,
+            checked > 1000 && refused > 20,
             "checked {checked}, refused {refused}"
         );
+        let every = [DRY, WET, ARC, ARC_OUTSIDE, 6, 10, BOTH_ENDS, SPLIT];
+        assert_eq!(held_pieces, every.into_iter().collect(), "pieces held");
     }
 
     #[test]
