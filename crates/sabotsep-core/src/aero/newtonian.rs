@@ -223,20 +223,12 @@ impl NewtonianFlow {
         if !len.is_finite() || (len - 1.0).abs() > 1e-9 {
             return Err(NewtonianError::FaceNormal(len));
         }
-        Ok(self.flat_face_unchecked(area, centroid, normal))
-    }
-
-    fn flat_face_unchecked(
-        &self,
-        area: f64,
-        centroid: &Vector3<f64>,
-        normal: &Vector3<f64>,
-    ) -> Load {
-        let force = -self.gauge_pressure(normal) * area * normal;
-        Load {
-            force,
-            moment: centroid.cross(&force),
-        }
+        Ok(face_load(
+            self.gauge_pressure(normal),
+            area,
+            centroid,
+            normal,
+        ))
     }
 
     /// Load on both side planes of a petal: each face at +φo (normal
@@ -276,15 +268,20 @@ impl NewtonianFlow {
         for &SideFace { area, z, r } in faces {
             let c_plus = Vector3::new(r * sin_o, r * cos_o, z);
             let c_minus = Vector3::new(-r * sin_o, r * cos_o, z);
-            for (p, c, n) in [(p_plus, c_plus, n_plus), (p_minus, c_minus, n_minus)] {
-                let force = -p * area * n;
-                total += Load {
-                    force,
-                    moment: c.cross(&force),
-                };
-            }
+            total += face_load(p_plus, area, &c_plus, &n_plus);
+            total += face_load(p_minus, area, &c_minus, &n_minus);
         }
         total
+    }
+}
+
+/// The load about O of a gauge pressure `pressure` uniform on a flat face
+/// (area, centroid about O, outward unit normal): it acts at the centroid.
+fn face_load(pressure: f64, area: f64, centroid: &Vector3<f64>, normal: &Vector3<f64>) -> Load {
+    let force = -pressure * area * normal;
+    Load {
+        force,
+        moment: centroid.cross(&force),
     }
 }
 
@@ -353,20 +350,14 @@ fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths, held: Option<u64>) 
         return moments;
     }
     let phi_o = az.phi_o;
-    // Air speeds are far from overflow: no need for hypot's care.
-    let amp = (b * b + c * c).sqrt();
     let mut total = ArcMoments::default();
-    if amp <= a.abs() {
+    let Some((centre, half_width)) = wetted_arc(a, b, c) else {
         // g keeps the sign of a (touching zero at most at one point).
         if a < 0.0 {
             add_interval(&mut total, a, b, c, -phi_o, phi_o, az);
         }
         return total;
-    }
-    // g = a + amp cos(φ − φ*) < 0 on an arc of half-width w about the
-    // direction opposite to φ* = atan2(b, c).
-    let centre = (-b).atan2(-c);
-    let half_width = std::f64::consts::PI - (-a / amp).acos();
+    };
     let two_pi = std::f64::consts::TAU;
     for shift in [-two_pi, 0.0, two_pi] {
         let lo = (centre - half_width + shift).max(-phi_o);
@@ -378,6 +369,18 @@ fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths, held: Option<u64>) 
     total
 }
 
+/// Where g = a + b sin φ + c cos φ has roots (A = √(b² + c²) > |a|): the
+/// arc g < 0 of g = a + A cos(φ − φ*), its centre opposite φ* = atan2(b, c)
+/// and its half-width.
+fn wetted_arc(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
+    // Air speeds are far from overflow: no need for hypot's care.
+    let amp = (b * b + c * c).sqrt();
+    (amp > a.abs()).then(|| {
+        let centre = (-b).atan2(-c);
+        (centre, std::f64::consts::PI - (-a / amp).acos())
+    })
+}
+
 /// The pieces of [`wetted_arc_piece`] (model.md §3.9).
 const DRY: u64 = 0;
 const WET: u64 = 1;
@@ -387,6 +390,9 @@ const ARC: u64 = 2;
 const ARC_OUTSIDE: u64 = 3;
 const WET_AT_LOW_END: u64 = 4;
 const WET_AT_HIGH_END: u64 = 8;
+/// One end wet: the wetted arc clamped at −φo, or at +φo.
+const AT_LOW_END: u64 = ARC + WET_AT_LOW_END;
+const AT_HIGH_END: u64 = ARC + WET_AT_HIGH_END;
 /// Both ends wet, the dry arc outside the range: wetted all over, as `WET`.
 const BOTH_ENDS: u64 = 2 + WET_AT_LOW_END + WET_AT_HIGH_END;
 /// Both ends wet, the dry arc inside the range: two wetted intervals.
@@ -430,19 +436,15 @@ fn held_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths, piece: u64) -> Option
         }
         _ => {}
     }
-    let amp = (b * b + c * c).sqrt();
-    if amp <= a.abs() {
-        return None;
-    }
-    let centre = (-b).atan2(-c);
-    let half_width = std::f64::consts::PI - (-a / amp).acos();
+    let (centre, half_width) = wetted_arc(a, b, c)?;
     let lo = nearest_to_range(centre - half_width, phi_o);
     let hi = nearest_to_range(centre + half_width, phi_o);
-    let ends = match (piece & WET_AT_LOW_END != 0, piece & WET_AT_HIGH_END != 0) {
-        (false, false) => [(lo, hi), (0.0, 0.0)],
-        (true, false) => [(-phi_o, hi), (0.0, 0.0)],
-        (false, true) => [(lo, phi_o), (0.0, 0.0)],
-        (true, true) => [(-phi_o, hi), (lo, phi_o)],
+    let ends = match piece {
+        ARC => [(lo, hi), (0.0, 0.0)],
+        AT_LOW_END => [(-phi_o, hi), (0.0, 0.0)],
+        AT_HIGH_END => [(lo, phi_o), (0.0, 0.0)],
+        SPLIT => [(-phi_o, hi), (lo, phi_o)],
+        _ => return None,
     };
     for (from, to) in ends.into_iter().filter(|(from, to)| from != to) {
         add_interval(&mut total, a, b, c, from, to, az);
@@ -631,8 +633,8 @@ mod tests {
                     DRY | ARC_OUTSIDE => vec![],
                     WET | BOTH_ENDS => vec![(-o, o)],
                     ARC => vec![(lo.unwrap(), hi.unwrap())],
-                    6 => vec![(-o, hi.unwrap())],
-                    10 => vec![(lo.unwrap(), o)],
+                    AT_LOW_END => vec![(-o, hi.unwrap())],
+                    AT_HIGH_END => vec![(lo.unwrap(), o)],
                     SPLIT => vec![(-o, hi.unwrap()), (lo.unwrap(), o)],
                     other => panic!("piece {other}"),
                 };
@@ -659,7 +661,16 @@ mod tests {
             checked > 1000 && refused > 20,
             "checked {checked}, refused {refused}"
         );
-        let every = [DRY, WET, ARC, ARC_OUTSIDE, 6, 10, BOTH_ENDS, SPLIT];
+        let every = [
+            DRY,
+            WET,
+            ARC,
+            ARC_OUTSIDE,
+            AT_LOW_END,
+            AT_HIGH_END,
+            BOTH_ENDS,
+            SPLIT,
+        ];
         assert_eq!(held_pieces, every.into_iter().collect(), "pieces held");
     }
 
