@@ -72,6 +72,21 @@ def test_run_writes_outputs_and_prints_a_summary(tmp_path, capsys, fake_simulati
     assert case.petal.count == 4  # simulate gets the resolved case
 
 
+@pytest.mark.parametrize("where", ["before", "after"])
+def test_quiet_leaves_errors_only(tmp_path, capsys, fake_simulation, where):
+    # -q before or after the subcommand: the files are written, nothing is said
+    quiet = ["run", "-q", "hvp_009"] if where == "after" else ["-q", "run", "hvp_009"]
+    assert main([*quiet, "--out", str(tmp_path / "q")]) == EXIT_OK
+    assert (tmp_path / "q" / "summary.json").is_file()
+    assert capsys.readouterr() == ("", "")
+    # a command whose output is its content prints it whatever -q says
+    assert main(["cases", "-q"]) == EXIT_OK
+    assert "hvp_009" in capsys.readouterr().out
+    # an error is still said
+    assert main(["run", "-q", "hvp_009", "--set", "freestream.gamma=-1"]) == EXIT_BAD_INPUT
+    assert "freestream.gamma" in capsys.readouterr().err
+
+
 def test_run_printout_is_the_summary_for_petals_starting_in_free_flight(tmp_path, capsys):
     """hvp_015's petals meet the free-flight switch at rest (t = 0) under the
     literal, gauge reading: the printout and summary.json say so alike, from

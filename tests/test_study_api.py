@@ -17,6 +17,7 @@ import pytest
 import sabotsep
 from sabotsep.cli import main
 from sabotsep.files import MANIFEST_FILE, OutputRefused
+from sabotsep.study.defaults import DEFAULT_SEED
 from sabotsep.study.executors import ThreadExecutor
 from sabotsep.study.paths import StudyError
 from sabotsep.study.result import StudyFailed, StudyWarning
@@ -388,7 +389,7 @@ def test_messages_name_the_python_arguments_not_the_flags():
         assert "--" not in str(refused.value), str(refused.value)
 
 
-def test_the_command_line_and_the_functions_share_their_defaults(tmp_path):
+def test_the_command_line_and_the_functions_share_their_defaults(tmp_path, monkeypatch):
     # a Monte Carlo without --chunk and --station is the function's default study
     argv = ["montecarlo", "hvp_009", "--samples", "2", "--seed", "1", "--discard", "symmetric"]
     assert main([*argv, "--out", str(tmp_path / "mc"), "-q"]) == 0
@@ -396,6 +397,14 @@ def test_the_command_line_and_the_functions_share_their_defaults(tmp_path):
     study = sabotsep.montecarlo("hvp_009", samples=2, seed=1, discard="symmetric", progress=False)
     for key in ("chunk_size", "stations_m"):
         assert written[key] == study.definition[key]
+    # without --seed and --out: the function's default seed, in the command's default folder
+    monkeypatch.chdir(tmp_path)
+    assert main(["montecarlo", "hvp_009", "--samples", "2", "--discard", "symmetric", "-q"]) == 0
+    written = json.loads((tmp_path / "runs" / "hvp_009-montecarlo" / "study.json").read_text())
+    study = sabotsep.montecarlo("hvp_009", samples=2, discard="symmetric", progress=False)
+    assert written["seed"] == study.definition["seed"] == DEFAULT_SEED
+    assert main(["sweep", "hvp_009", "--vary", "freestream.pressure=370torr,380torr", "-q"]) == 0
+    assert (tmp_path / "runs" / "hvp_009-sweep" / "results.parquet").is_file()
     # and the command line's options read them without loading pandas
     code = (
         "import sys, contextlib, io\n"

@@ -97,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     readings.add_argument("case", help="a built-in case name (see 'sabotsep cases') or a .toml")
     readings.add_argument(
-        "--out", type=Path, help="output directory (default runs/<case>_readings)"
+        "--out", type=Path, help="output directory (default runs/<case>-readings)"
     )
     examples = commands.add_parser(
         "examples", help="copy the example input files (decks, a synthetic measurement file)"
@@ -209,12 +209,14 @@ def duration(text: str) -> float:
 
 def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> None:
     """The sweep, montecarlo and plot subcommands (docs/study.md)."""
-    from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_STATIONS_M
+    from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_SEED, DEFAULT_STATIONS_M
 
     stations = ", ".join(f"{d:g}" for d in DEFAULT_STATIONS_M)
 
-    def scale_out(sub: argparse.ArgumentParser) -> None:
-        sub.add_argument("--out", type=Path, required=True, help="output directory")
+    def scale_out(sub: argparse.ArgumentParser, command: str) -> None:
+        sub.add_argument(
+            "--out", type=Path, help=f"output directory (default runs/<case>-{command})"
+        )
         force_argument(sub)
         sub.add_argument(
             "--workers", type=positive_int("--workers"), help="local processes (default: threads)"
@@ -271,13 +273,23 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
     sweep.add_argument(
         "--samples", type=positive_int("--samples"), help="points of a Latin hypercube (lhs)"
     )
-    sweep.add_argument("--seed", type=int, default=0, help="seed of a Latin hypercube")
-    scale_out(sweep)
+    sweep.add_argument(
+        "--seed",
+        type=int,
+        default=DEFAULT_SEED,
+        help=f"seed of a Latin hypercube (default {DEFAULT_SEED})",
+    )
+    scale_out(sweep, "sweep")
 
     mc = commands.add_parser("montecarlo", help="Monte Carlo discard study")
     case_arguments(mc)
     mc.add_argument("--samples", type=int, required=True, help="number of samples, e.g. 200")
-    mc.add_argument("--seed", type=int, required=True, help="seed of the draws, e.g. 1")
+    mc.add_argument(
+        "--seed",
+        type=int,
+        default=DEFAULT_SEED,
+        help=f"seed of the draws (default {DEFAULT_SEED}; written to study.json)",
+    )
     mc.add_argument(
         "--perturb", type=Path, help="TOML/JSON perturbation file (default: docs/study.md)"
     )
@@ -297,7 +309,7 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
         help="dispersion on a witness plate at this distance, e.g. --plate 3m (repeatable; "
         "added to the stations)",
     )
-    scale_out(mc)
+    scale_out(mc, "montecarlo")
 
     plot = commands.add_parser("plot", help="plot a study output against an input")
     plot.add_argument("dir", type=Path, help="a sweep or montecarlo output directory")
@@ -404,6 +416,14 @@ def add_analysis_commands(commands: Any, case_arguments: Callable[[Any], None]) 
     force_argument(sub)
 
 
+def say(args: argparse.Namespace, text: str) -> None:
+    """A command's report on stdout (what it found, what it wrote); -q
+    leaves errors only. `cases`, `show` and `schema` print their content
+    whatever -q says."""
+    if not getattr(args, "quiet", 0):
+        print(text)
+
+
 def _out_dir(args: argparse.Namespace, suffix: str = "") -> Path:
     return args.out if args.out is not None else Path("runs") / (Path(args.case).stem + suffix)
 
@@ -434,12 +454,13 @@ def command_analytic(args: argparse.Namespace) -> int:
     with output_folder(args, out_dir, "analytic"):
         write_analytic(result, out_dir)
     c = result.constants
-    print(
+    say(
+        args,
         f"analytical model of {result.case_name}: P0 = {c['P0_Pa']:.4g} Pa, "
         f"P2 = {c['P2_Pa']:.4g} Pa, M_t = {c['M_t_N_m']:.4g} N m, "
-        f"F_radial = {c['F_radial_N']:.4g} N; truncation error {result.truncation_error:.2g} m"
+        f"F_radial = {c['F_radial_N']:.4g} N; truncation error {result.truncation_error:.2g} m",
     )
-    print(f"outputs written to {out_dir}")
+    say(args, f"outputs written to {out_dir}")
     return EXIT_OK
 
 
@@ -480,8 +501,8 @@ def command_compare(args: argparse.Namespace) -> int:
     out_dir = _out_dir(args, "-compare")
     with output_folder(args, out_dir, "compare"):
         write_comparison(result, out_dir)
-    print(result.table().to_string(index=False, float_format=lambda v: f"{v:.4g}"))
-    print(f"outputs written to {out_dir}")
+    say(args, result.table().to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    say(args, f"outputs written to {out_dir}")
     return EXIT_OK
 
 
@@ -512,12 +533,13 @@ def command_calibrate(args: argparse.Namespace) -> int:
     with output_folder(args, out_dir, "calibrate"):
         write_calibration(result, out_dir)
     for p, v, s in zip(result.parameters, result.values, result.uncertainties, strict=True):
-        print(f"{p.path} = {v:.6g} ± {s:.2g} {p.unit} (was {p.initial:.6g})")
+        say(args, f"{p.path} = {v:.6g} ± {s:.2g} {p.unit} (was {p.initial:.6g})")
     for when, m in (("before", result.before), ("after", result.after)):
-        print(
-            f"{when}: radial RMS {m['dr']['rms']:.4g} mm, angular RMS {m['alpha']['rms']:.4g} deg"
+        say(
+            args,
+            f"{when}: radial RMS {m['dr']['rms']:.4g} mm, angular RMS {m['alpha']['rms']:.4g} deg",
         )
-    print(f"reduced chi2 {result.chi2 / result.dof:.3g}; outputs written to {out_dir}")
+    say(args, f"reduced chi2 {result.chi2 / result.dof:.3g}; outputs written to {out_dir}")
     return EXIT_OK
 
 
@@ -575,7 +597,7 @@ def command_draw(args: argparse.Namespace) -> int:
     if path.exists() and not args.force:
         raise UsageError(f"{path} exists: pass --force to replace it")
     save_figure(petal_figure(case), path)
-    print(f"wrote {path}")
+    say(args, f"wrote {path}")
     return EXIT_OK
 
 
@@ -598,8 +620,8 @@ def command_run(args: argparse.Namespace) -> int:
         result.case = case
     with output_folder(args, out_dir, "run"):
         result.save(out_dir, overwrite=args.force, plot=args.plot, options=COMMAND_LINE)
-        print(run_summary(result, case))
-        print(f"outputs written to {out_dir}")
+        say(args, run_summary(result, case))
+        say(args, f"outputs written to {out_dir}")
         if getattr(args, "view", False):
             write_view_outputs(args, out_dir, [])
     if result.error is not None:
@@ -617,10 +639,10 @@ def command_deck(args: argparse.Namespace) -> int:
             source = example_path(str(args.deck), "decks")
             case = deck.import_deck(source, args.output, args.layout, args.side_faces, args.name)
             layout = (case.legacy or {}).get("layout")  # an imported case keeps its deck's
-            print(f"case {case.meta.name} ({layout} deck) written to {args.output}")
+            say(args, f"case {case.meta.name} ({layout} deck) written to {args.output}")
         else:
             deck.export_deck(args.case, args.output, args.layout)
-            print(f"deck written to {args.output}")
+            say(args, f"deck written to {args.output}")
     except deck.DeckError as err:
         raise UsageError(str(err)) from None
     return EXIT_OK
@@ -647,7 +669,7 @@ def command_report(args: argparse.Namespace) -> int:
             index = build_paper_report(args.out, files, progress=not getattr(args, "quiet", 0))
     except MeasurementError as err:  # names the file, line and column
         raise UsageError(str(err)) from None
-    print(f"report written to {index}")
+    say(args, f"report written to {index}")
     return EXIT_OK
 
 
@@ -655,16 +677,16 @@ def command_readings(args: argparse.Namespace) -> int:
     """The readings study of one case (report/readings.py)."""
     from sabotsep.report.readings import readings
 
-    out = args.out or Path("runs") / f"{Path(args.case).stem}_readings"
+    out = _out_dir(args, "-readings")
     with output_folder(args, out, "readings"):  # refused before the runs, not after
         study = readings(args.case)
         paths = study.save(out)
     trends = study.trends()
     default = trends[trends["reading"] == "default"]
-    print(f"{len(study.runs)} readings of {args.case} in {study.seconds:.1f} s")
+    say(args, f"{len(study.runs)} readings of {args.case} in {study.seconds:.1f} s")
     for _, row in default.iterrows():
-        print(f"  default reading, trend {row['trend']}: {row['verdict']}")
-    print("written: " + ", ".join(str(p) for p in paths))
+        say(args, f"  default reading, trend {row['trend']}: {row['verdict']}")
+    say(args, "written: " + ", ".join(str(p) for p in paths))
     return EXIT_OK
 
 
@@ -758,19 +780,20 @@ def _run_study_command(run: Callable[[], Any], args: argparse.Namespace) -> Any:
     except KeyboardInterrupt:
         raise StudyStopped(args.out) from None
     except StudyFailed as err:
-        _say_table(err.result, args.out / TABLES[err.result.kind])
+        _say_table(args, err.result, args.out / TABLES[err.result.kind])
         raise
-    _say_table(result, args.out / TABLES[result.kind])
+    _say_table(args, result, args.out / TABLES[result.kind])
     return result
 
 
-def _say_table(result: Any, table: Path) -> None:
-    print(f"{len(result.table)} runs ({result.failed} failed) written to {table}.parquet, .csv")
+def _say_table(args: argparse.Namespace, result: Any, table: Path) -> None:
+    say(args, f"{len(result.table)} runs ({result.failed} failed) written to {table}.parquet, .csv")
 
 
 def command_sweep(args: argparse.Namespace) -> int:
     from sabotsep.study.api import sweep
 
+    args.out = _out_dir(args, "-sweep")
     case = prepare_case(args)
     _run_study_command(
         lambda: sweep(
@@ -790,6 +813,7 @@ def command_montecarlo(args: argparse.Namespace) -> int:
     from sabotsep.study.api import montecarlo
     from sabotsep.study.result import CONVERGENCE_PNG, STATISTICS_JSON
 
+    args.out = _out_dir(args, "-montecarlo")
     case = prepare_case(args)
     _run_study_command(
         lambda: montecarlo(
@@ -803,10 +827,10 @@ def command_montecarlo(args: argparse.Namespace) -> int:
         ),
         args,
     )
-    print(f"statistics in {args.out / STATISTICS_JSON}, convergence plot {CONVERGENCE_PNG}")
+    say(args, f"statistics in {args.out / STATISTICS_JSON}, convergence plot {CONVERGENCE_PNG}")
     plates = json.loads((args.out / STATISTICS_JSON).read_text(encoding="utf-8")).get("plates", {})
     for label, plate in plates.items():
-        print(f"plate at {label}: " + (plate.get("png") or "too few crossings for a picture"))
+        say(args, f"plate at {label}: " + (plate.get("png") or "too few crossings for a picture"))
     return EXIT_OK
 
 
@@ -826,7 +850,7 @@ def command_plot(args: argparse.Namespace) -> int:
     safe = f"{args.x}_vs_{args.y}".replace("/", "_").replace("[", "_").replace("]", "")
     out = args.file or args.dir / f"{safe}.png"
     plot_xy(frame, args.x, args.y, out, units.get(args.x, ""))
-    print(f"plot written to {out}")
+    say(args, f"plot written to {out}")
     return EXIT_OK
 
 
@@ -846,7 +870,7 @@ def write_view_outputs(args: argparse.Namespace, result_dir: Path, plates: list[
     except ViewError as err:
         raise UsageError(str(err)) from None
     for path in paths.values():
-        print(f"wrote {path}")
+        say(args, f"wrote {path}")
 
 
 # What `view` adds to a run's folder: refused over these, not over the run's files.
@@ -865,7 +889,7 @@ def command_examples(args: argparse.Namespace) -> int:
 
     with output_folder(args, args.out, "examples"):
         for path in copy_examples(args.out):
-            print(f"wrote {path}")
+            say(args, f"wrote {path}")
     return EXIT_OK
 
 

@@ -19,7 +19,7 @@ from typing import Any
 
 from sabotsep.case import Case, load_case
 from sabotsep.files import COMMAND_LINE, PYTHON, FolderOptions, OutputFolder
-from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_STATIONS_M
+from sabotsep.study.defaults import DEFAULT_CHUNK, DEFAULT_SEED, DEFAULT_STATIONS_M
 from sabotsep.study.designs import Axis, _number, grid_design, lhs_design, option, parse_vary
 from sabotsep.study.paths import CasePatcher, StudyError, canonical
 from sabotsep.study.result import (
@@ -44,7 +44,7 @@ def sweep(
     *,
     design: str = "grid",
     samples: int | None = None,
-    seed: int = 0,
+    seed: int = DEFAULT_SEED,
     overrides: Mapping[str, Any] | None = None,
     stations: Distances = None,
     chunk: int = DEFAULT_CHUNK,
@@ -118,7 +118,7 @@ def montecarlo(
     perturb: str | Path | Sequence[Any] | None = None,
     *,
     samples: int,
-    seed: int,
+    seed: int = DEFAULT_SEED,
     discard: str = "asymmetric",
     plates: Distances = (),
     overrides: Mapping[str, Any] | None = None,
@@ -136,7 +136,8 @@ def montecarlo(
 ) -> StudyResult:
     """A Monte Carlo discard study: `samples` draws of the perturbed fields,
     sample i drawn from its own stream (`seed`, i), so a sample is the same
-    whatever the count, the executor or the order.
+    whatever the count, the executor or the order (`seed` defaults to
+    `sabotsep.study.defaults.DEFAULT_SEED`, and study.json records it).
 
     `perturb`: a TOML/JSON perturbation file, or a list of entries
     ``{"path": "initial.pitch_rate", "distribution": "normal", "std": "5
