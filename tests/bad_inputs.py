@@ -214,6 +214,22 @@ def option_entries() -> list[Bad]:
             exit=1,
         ),
         Bad("mc:not-empty", (*mc, "--samples", "2"), "--force", files={"mc/old.csv": "x"}),
+        # where to run: an option another one would leave unused is refused
+        Bad(
+            "mc:workers-with-scheduler",
+            (*mc, "--samples", "2", "--workers", "2", "--scheduler", "tcp://x:1"),
+            "--workers with --scheduler",
+        ),
+        Bad(
+            "mc:timeout-without-scheduler",
+            (*mc, "--samples", "2", "--connect-timeout", "5 s"),
+            "--connect-timeout",
+        ),
+        Bad(
+            "sweep:seed-with-grid",
+            (*sweep, "--vary", "freestream.pressure=370torr:380torr:2", "--seed", "5"),
+            "--seed is for --design lhs",
+        ),
         Bad("sweep:no-vary", sweep, "--vary"),
         Bad("sweep:vary-no-equals", (*sweep, "--vary", "freestream.pressure"), "--vary"),
         Bad(

@@ -188,6 +188,14 @@ def test_bad_arguments_raise_python_errors_before_anything_runs(tmp_path):
         )
     with pytest.raises(StudyError, match="stations: '-1 m'"):
         sabotsep.sweep("hvp_009", {"freestream.pressure": PRESSURES}, stations=["-1 m"])
+    # an argument another one would leave unused
+    grid = {"freestream.pressure": PRESSURES}
+    with pytest.raises(StudyError, match="seed is for design lhs"):
+        sabotsep.sweep("hvp_009", grid, seed=3, out=out)
+    with pytest.raises(StudyError, match="workers= with client="):
+        sabotsep.sweep("hvp_009", grid, client="tcp://127.0.0.1:1", workers=2, out=out)
+    with pytest.raises(StudyError, match="threads= with executor="):
+        sabotsep.sweep("hvp_009", grid, executor=ThreadExecutor, threads=1, out=out)
     assert not out.exists()
 
 

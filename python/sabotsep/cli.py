@@ -222,7 +222,9 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
             "--workers", type=positive_int("--workers"), help="local processes (default: threads)"
         )
         sub.add_argument(
-            "--threads", type=positive_int("--threads"), help="core threads (default: all cores)"
+            "--threads",
+            type=positive_int("--threads"),
+            help="core threads per chunk (default: all cores; 1 per worker process or Dask task)",
         )
         where = sub.add_mutually_exclusive_group()
         where.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://HOST:PORT")
@@ -235,9 +237,9 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
         sub.add_argument(
             "--connect-timeout",
             type=duration,
-            default=10.0,
             metavar="TIME",
-            help="give up on an unreachable scheduler after this long (default 10 s)",
+            help="with --scheduler or --scheduler-file: give up on an unreachable "
+            "scheduler after this long (default 10 s)",
         )
         sub.add_argument(
             "--chunk",
@@ -274,10 +276,7 @@ def add_study_parsers(commands: Any, case_arguments: Callable[[Any], None]) -> N
         "--samples", type=positive_int("--samples"), help="points of a Latin hypercube (lhs)"
     )
     sweep.add_argument(
-        "--seed",
-        type=int,
-        default=DEFAULT_SEED,
-        help=f"seed of a Latin hypercube (default {DEFAULT_SEED})",
+        "--seed", type=int, help=f"seed of a Latin hypercube (lhs; default {DEFAULT_SEED})"
     )
     scale_out(sweep, "sweep")
 
@@ -730,6 +729,25 @@ def run_summary(result: SimulationResult, case: Case) -> str:
     return "\n".join(lines)
 
 
+def _check_placement(args: argparse.Namespace) -> None:
+    """Where a study runs: refused where an option given would go unused
+    (sabotsep.study.executors.unused_choice), before anything runs."""
+    from sabotsep.study.executors import SCHEDULER_ENV, unused_choice
+
+    chosen = [n for n in ("scheduler", "scheduler_file", "workers", "threads") if getattr(args, n)]
+    unused = unused_choice(chosen)
+    if unused is not None:
+        used, over = (f"--{n.replace('_', '-')}" for n in unused)
+        raise UsageError(f"{used} with {over}: {over} runs the chunks, so {used} would be unused")
+    from_environment = os.environ.get(SCHEDULER_ENV) and args.workers is None
+    if args.connect_timeout is not None and not (
+        args.scheduler or args.scheduler_file or from_environment
+    ):
+        raise UsageError(
+            "--connect-timeout: is for --scheduler or --scheduler-file (no scheduler was given)"
+        )
+
+
 def _study_executor(args: argparse.Namespace) -> Any:
     from sabotsep.study.executors import make_executor
 
@@ -794,6 +812,7 @@ def command_sweep(args: argparse.Namespace) -> int:
     from sabotsep.study.api import sweep
 
     args.out = _out_dir(args, "-sweep")
+    _check_placement(args)
     case = prepare_case(args)
     _run_study_command(
         lambda: sweep(
@@ -814,6 +833,7 @@ def command_montecarlo(args: argparse.Namespace) -> int:
     from sabotsep.study.result import CONVERGENCE_PNG, STATISTICS_JSON
 
     args.out = _out_dir(args, "-montecarlo")
+    _check_placement(args)
     case = prepare_case(args)
     _run_study_command(
         lambda: montecarlo(

@@ -44,7 +44,7 @@ def sweep(
     *,
     design: str = "grid",
     samples: int | None = None,
-    seed: int = DEFAULT_SEED,
+    seed: int | None = None,
     overrides: Mapping[str, Any] | None = None,
     stations: Distances = None,
     chunk: int = DEFAULT_CHUNK,
@@ -72,7 +72,8 @@ def sweep(
     lengths with a unit, "3 m"; default 1, 2, 4 m). Where it runs: the
     core's threads (`threads`, default all cores), `workers` local
     processes, or a Dask cluster (`client`: a distributed.Client or a
-    scheduler address; needs the [cluster] extra). `out`, `overwrite`,
+    scheduler address; needs the [cluster] extra); with either of these,
+    `threads` is each chunk's core threads (default 1). `out`, `overwrite`,
     `resume`: the folder it is written to (see the module); `progress`: a
     progress bar (terminal or notebook). Bad input raises StudyError (a
     ValueError) before anything runs; a study of which every run failed
@@ -82,24 +83,25 @@ def sweep(
     if chunk < 1:
         raise StudyError(f"chunk = {chunk}: expected at least 1 run per chunk")
     python = options != COMMAND_LINE  # how messages name the arguments
-    name = {n: option(n, python) for n in ("design", "samples", "vary")}
+    name = {n: option(n, python) for n in ("design", "samples", "vary", "seed")}
     resolved = _case(case, overrides)
     patcher = CasePatcher(resolved)
     axes = _axes(vary, patcher, python)
     if design == "lhs":
         if samples is None:
             raise StudyError(f"{name['design']} lhs needs {name['samples']} N")
-        rows = lhs_design(axes, samples, seed, python)
+        rows = lhs_design(axes, samples, DEFAULT_SEED if seed is None else seed, python)
     elif design == "grid":
-        if samples is not None:
-            raise StudyError(
-                f"{name['samples']} is for {name['design']} lhs; "
-                f"a grid's size is its {name['vary']} counts"
-            )
+        for given, value in (("samples", samples), ("seed", seed)):
+            if value is not None:
+                raise StudyError(
+                    f"{name[given]} is for {name['design']} lhs; "
+                    f"a grid is every combination of its {name['vary']} values"
+                )
         rows = grid_design(axes, python)
     else:
         raise StudyError(f"design {design!r}: expected 'grid' or 'lhs'")
-    extra = {"design": design, "seed": seed}
+    extra = {"design": design, "seed": DEFAULT_SEED if seed is None else seed}
     study = Study("sweep", patcher, rows, _stations(stations), chunk, extra)
     return _execute(
         study,
@@ -257,16 +259,22 @@ def _executor(executor: Any, client: Any, workers: int | None, threads: int | No
     """A maker of the executor, called once the folder is checked."""
     from sabotsep.study import executors
 
+    chosen = {"executor": executor, "client": client, "workers": workers, "threads": threads}
+    unused = executors.unused_choice(n for n, v in chosen.items() if v is not None)
+    if unused is not None:
+        raise StudyError(
+            f"{unused[0]}= with {unused[1]}=: the {unused[1]} would leave {unused[0]} unused; "
+            "give one place to run (threads= combines with client= or workers=)"
+        )
+    for name in ("workers", "threads"):
+        if chosen[name] is not None and chosen[name] < 1:
+            raise StudyError(f"{name} = {chosen[name]}: expected at least 1")
     if executor is not None:
         return executor
     if client is not None:
-        return lambda: executors.DaskExecutor(client)
+        return lambda: executors.DaskExecutor(client, threads_per_task=threads)
     if workers is not None:
-        if workers < 1:
-            raise StudyError(f"workers = {workers}: expected at least 1")
-        return lambda: executors.ProcessExecutor(workers)
-    if threads is not None and threads < 1:
-        raise StudyError(f"threads = {threads}: expected at least 1")
+        return lambda: executors.ProcessExecutor(workers, threads)
     return lambda: executors.ThreadExecutor(threads)
 
 

@@ -107,19 +107,21 @@ def _ignore_interrupt() -> None:
 
 
 class ProcessExecutor:
-    """`--workers N` local processes, one core thread each."""
+    """`--workers N` local processes, each running its chunk on `threads`
+    core threads (default 1)."""
 
     name = "processes"
 
-    def __init__(self, workers: int) -> None:
+    def __init__(self, workers: int, threads: int | None = None) -> None:
         if workers < 1:
             raise ValueError(f"--workers {workers}: expected at least 1")
         self.workers = workers
+        self.threads = 1 if threads is None else threads
         self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupt)
 
     def run(self, chunks: Iterable[Chunk], stations_m: list[float], on_done: OnDone) -> None:
         def submit(chunk: Chunk) -> Future:
-            return self.pool.submit(run_chunk, chunk[1], stations_m, 1)
+            return self.pool.submit(run_chunk, chunk[1], stations_m, self.threads)
 
         for future, cid in _bounded(submit, iter(chunks), 2 * self.workers):
             on_done(cid, future.result())
@@ -129,7 +131,8 @@ class ProcessExecutor:
 
 
 class DaskExecutor:
-    """A dask.distributed cluster (`--scheduler tcp://HOST:PORT`). A chunk lost
+    """A dask.distributed cluster (`--scheduler tcp://HOST:PORT`), each task
+    a chunk on `threads_per_task` core threads (default 1). A chunk lost
     with its worker is recomputed by the scheduler; `retries` more times if
     the chunk itself failed."""
 
@@ -139,7 +142,7 @@ class DaskExecutor:
         self,
         address: Any,
         retries: int = 3,
-        threads_per_task: int | None = 1,
+        threads_per_task: int | None = None,
         connect_timeout: float = 10.0,
         scheduler_file: str | None = None,
     ) -> None:
@@ -161,7 +164,7 @@ class DaskExecutor:
                 ) from None
         self.owns_client = not isinstance(address, Client)
         self.retries = retries
-        self.threads_per_task = threads_per_task
+        self.threads_per_task = 1 if threads_per_task is None else threads_per_task
 
     def _slots(self) -> int:
         info = self.client.scheduler_info()
@@ -207,20 +210,46 @@ class DaskExecutor:
             self.client.close()
 
 
+# Where a study runs: a given executor, else a Dask cluster (a client, an
+# address or a scheduler file), else local worker processes, else this
+# process's threads. `threads` combines with each (core threads per chunk);
+# any other pair would leave one choice unused, so it is refused.
+PLACES = ("executor", "client", "scheduler", "scheduler_file", "workers")
+
+
+def unused_choice(chosen: Iterable[str]) -> tuple[str, str] | None:
+    """(the choice that would go unused, the one that overrides it) among
+    the names of PLACES and "threads" given together; None if they combine.
+    A given executor is whole: it takes no threads either."""
+    named = set(chosen)
+    given = [name for name in (*PLACES, "threads") if name in named]
+    places = [name for name in given if name in PLACES]
+    if len(places) > 1:
+        return places[1], places[0]
+    if places == ["executor"] and "threads" in given:
+        return "threads", "executor"
+    return None
+
+
 def make_executor(
     workers: int | None = None,
     scheduler: str | None = None,
     threads: int | None = None,
     scheduler_file: str | None = None,
-    connect_timeout: float = 10.0,
+    connect_timeout: float | None = None,
 ) -> ThreadExecutor | ProcessExecutor | DaskExecutor:
-    """--scheduler or --scheduler-file (or DASK_SCHEDULER_ADDRESS) > --workers >
-    the thread pool."""
+    """The command line's executor: --scheduler or --scheduler-file, else
+    --workers, else DASK_SCHEDULER_ADDRESS, else the thread pool; `threads`
+    core threads per chunk in each (the caller has refused the pairs
+    `unused_choice` names)."""
+    wait = 10.0 if connect_timeout is None else connect_timeout
     if scheduler_file:
-        return DaskExecutor(None, scheduler_file=scheduler_file, connect_timeout=connect_timeout)
+        return DaskExecutor(
+            None, scheduler_file=scheduler_file, connect_timeout=wait, threads_per_task=threads
+        )
+    if workers is not None:
+        return ProcessExecutor(workers, threads)
     address = scheduler or os.environ.get(SCHEDULER_ENV)
     if address:
-        return DaskExecutor(address, connect_timeout=connect_timeout)
-    if workers is not None:
-        return ProcessExecutor(workers)
+        return DaskExecutor(address, connect_timeout=wait, threads_per_task=threads)
     return ThreadExecutor(threads)
