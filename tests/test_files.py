@@ -24,6 +24,7 @@ from sabotsep.files import (
     OutputFolder,
     OutputRefused,
     read_text,
+    record_files,
     replacing,
     write_text,
 )
@@ -188,6 +189,29 @@ def test_a_forced_write_removes_subfolders_it_emptied_and_keeps_the_users(tmp_pa
         pass
     assert not (out / "chunks").exists()
     assert (out / "mine" / "keep.txt").read_text() == "k"
+
+
+def test_files_listed_by_a_pattern_cost_one_manifest_entry_and_go_when_forced(
+    tmp_path, monkeypatch
+):
+    out = tmp_path / "study"
+    writes = []
+    real = OutputFolder._write_manifest
+    monkeypatch.setattr(OutputFolder, "_write_manifest", lambda f: writes.append(1) or real(f))
+    with OutputFolder(out, "montecarlo"):
+        record_files(out / "chunks" / "chunk-*.parquet")
+        for i in range(50):
+            write_text(out / "chunks" / f"chunk-{i:06d}.parquet", "a")
+        write_text(out / "study.json", "{}")
+    # one write for the pattern, one for study.json: not one per chunk
+    assert len(writes) == 2
+    manifest = json.loads((out / MANIFEST_FILE).read_text())
+    assert manifest["files"] == {"chunks/chunk-*.parquet": "montecarlo", "study.json": "montecarlo"}
+    (out / "chunks" / "mine.txt").write_text("k")
+    with OutputFolder(out, "montecarlo", force=True):
+        pass
+    assert sorted(p.name for p in (out / "chunks").iterdir()) == ["mine.txt"]
+    assert not (out / "study.json").exists()
 
 
 def test_an_existing_file_as_the_folder_is_refused(tmp_path):

@@ -6,6 +6,7 @@ the errors a Python user gets."""
 from __future__ import annotations
 
 import csv
+import fnmatch
 import json
 import subprocess
 import sys
@@ -329,8 +330,12 @@ def test_a_different_study_in_the_folder_is_named_not_resumed(tmp_path):
     replaced = _sweep(out=out, stations=[3.0], overwrite=True)
     assert json.loads((out / "study.json").read_text())["stations_m"] == [3.0]
     pd.testing.assert_frame_equal(replaced.table, _sweep(stations=[3.0]).table)
+    # the manifest lists every file there (the chunks by their pattern), and no other
     manifest = json.loads((out / MANIFEST_FILE).read_text())["files"]
-    assert set(manifest) == set(_files(out))
+    files = set(_files(out))
+    listed = {f for f in files for entry in manifest if fnmatch.fnmatch(f, entry)}
+    assert listed == files and "chunks/chunk-*.parquet" in manifest
+    assert all(any(fnmatch.fnmatch(f, entry) for f in files) for entry in manifest)
 
 
 # ---------------------------------------------------------------- progress

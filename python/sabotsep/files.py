@@ -17,7 +17,9 @@ no partial file and a one-line message. Targets that are not regular files
 while the command writes (a second command writing it is refused), a folder
 that already holds files is refused unless forced (or resumed), and a forced
 write first removes what the previous command listed in the folder's
-manifest, never any other file.
+manifest, never any other file. A store of many files (a study's chunks)
+is listed by one pattern entry (`record_files`), so the manifest is
+written once for them, not once per file.
 """
 
 from __future__ import annotations
@@ -171,6 +173,18 @@ def _record(target: Path) -> None:
             return
 
 
+def record_files(pattern: Path) -> None:
+    """List every file matching `pattern` (a glob on a file name, e.g.
+    DIR/chunks/chunk-*.parquet) as the writing command's, in one manifest
+    entry: a store of thousands of files (a study's chunks) writes the
+    manifest once, not once per file (that was quadratic in the files)."""
+    _record(pattern.parent.resolve() / pattern.name)
+
+
+def _is_pattern(name: str) -> bool:
+    return "*" in name  # no file sabotsep writes has a * in its name
+
+
 class OutputFolder:
     """A folder one command writes (see the module's docstring).
 
@@ -276,17 +290,33 @@ class OutputFolder:
         self._refuse_if_used(present)
         if not present or self._resumes(present):
             return
+        files = self._files()
         for name, command in list(self.entries.items()):
             if self.adds and command != self.command:
                 continue
-            (self.path / name).unlink(missing_ok=True)
+            matched = (
+                [f for f in files if fnmatch.fnmatch(f, name)] if _is_pattern(name) else [name]
+            )
+            for listed in matched:
+                (self.path / listed).unlink(missing_ok=True)
+                self._prune(self.path / listed)
             del self.entries[name]
-            self._prune(self.path / name)
         self._write_manifest()
 
-    def _is_own(self, name: str) -> bool:
+    def _listed(self, name: str) -> str | None:
+        """The command the manifest lists `name` under, by name or by a
+        pattern entry (`record_files`)."""
         if name in self.entries:
-            return self.entries[name] == self.command
+            return self.entries[name]
+        for pattern, command in self.entries.items():
+            if _is_pattern(pattern) and fnmatch.fnmatch(name, pattern):
+                return command
+        return None
+
+    def _is_own(self, name: str) -> bool:
+        listed = self._listed(name)
+        if listed is not None:
+            return listed == self.command
         return any(fnmatch.fnmatch(name, pattern) for pattern in self.adds)
 
     def _files(self) -> list[str]:
@@ -306,7 +336,7 @@ class OutputFolder:
 
     def record(self, target: Path) -> None:
         name = str(target.relative_to(self.path))
-        if name in HOUSEKEEPING or self.entries.get(name) == self.command:
+        if name in HOUSEKEEPING or self._listed(name) == self.command:
             return
         self.entries[name] = self.command
         self._write_manifest()

@@ -13,11 +13,12 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from sabotsep.files import COMMAND_LINE, FolderOptions, replacing, write_text
+from sabotsep.files import COMMAND_LINE, FolderOptions, record_files, replacing, write_text
 from sabotsep.study.paths import StudyError
 
 MANIFEST = "study.json"
 CHUNKS = "chunks"
+CHUNK_FILES = "chunk-*.parquet"  # DIR/chunks/chunk-000042.parquet: chunk 42
 
 
 def write_definition(directory: str | Path, definition: dict[str, Any]) -> Path:
@@ -56,6 +57,7 @@ class ChunkStore:
             self.chunks.mkdir(parents=True, exist_ok=True)
             write_definition(self.dir, canon)
         self.chunks.mkdir(parents=True, exist_ok=True)
+        record_files(self.chunks / CHUNK_FILES)
         # the chunks written by this process, kept so the table need not be read back
         self._written: dict[int, pa.Table] = {}
 
@@ -63,7 +65,7 @@ class ChunkStore:
         return self.chunks / f"chunk-{cid:06d}.parquet"
 
     def done(self) -> set[int]:
-        return {int(p.stem.split("-")[1]) for p in self.chunks.glob("chunk-*.parquet")}
+        return {int(p.stem.split("-")[1]) for p in self.chunks.glob(CHUNK_FILES)}
 
     def write(self, cid: int, table: pa.Table) -> None:
         with replacing(self._path(cid)) as tmp:
