@@ -220,6 +220,7 @@ def option_entries() -> list[Bad]:
             (*mc, "--samples", "2", "--workers", "2", "--scheduler", "tcp://x:1"),
             "--workers with --scheduler",
         ),
+        Bad("mc:resume-and-force", (*mc, "--samples", "2", "--resume", "--force"), "--resume"),
         Bad(
             "mc:timeout-without-scheduler",
             (*mc, "--samples", "2", "--connect-timeout", "5 s"),

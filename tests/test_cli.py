@@ -72,6 +72,13 @@ def test_run_writes_outputs_and_prints_a_summary(tmp_path, capsys, fake_simulati
     assert case.petal.count == 4  # simulate gets the resolved case
 
 
+def test_an_option_that_would_do_nothing_is_refused(tmp_path, capsys, fake_simulation):
+    # --plotly says how view.html carries plotly.js: without --view there is no page
+    assert main(["run", "hvp_009", "--plotly", "directory", "--out", str(tmp_path)]) == 2
+    assert "--plotly: is for --view" in capsys.readouterr().err
+    assert fake_simulation.calls == []
+
+
 @pytest.mark.parametrize("where", ["before", "after"])
 def test_quiet_leaves_errors_only(tmp_path, capsys, fake_simulation, where):
     # -q before or after the subcommand: the files are written, nothing is said

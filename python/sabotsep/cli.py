@@ -337,7 +337,6 @@ def add_plotly_option(sub: argparse.ArgumentParser) -> None:
     sub.add_argument(
         "--plotly",
         choices=("inline", "directory"),
-        default="inline",
         help="inline (default): plotly.js inside view.html, which opens offline on its own; "
         "directory: plotly.min.js written once beside it, a much smaller page "
         "(e.g. --plotly directory)",
@@ -604,7 +603,9 @@ def command_run(args: argparse.Namespace) -> int:
     case = prepare_case(args).resolved()
     out_dir = _out_dir(args)
     output_folder(args, out_dir, "run").check()  # refused before the run, not after
-    if getattr(args, "view", False):
+    if args.plotly is not None and not args.view:
+        raise UsageError("--plotly: is for --view (how view.html carries plotly.js)")
+    if args.view:
         require("plotly")  # the [view] extra, also before the run
     try:
         result = simulate_function()(case)
@@ -621,7 +622,7 @@ def command_run(args: argparse.Namespace) -> int:
         result.save(out_dir, overwrite=args.force, plot=args.plot, options=COMMAND_LINE)
         say(args, run_summary(result, case))
         say(args, f"outputs written to {out_dir}")
-        if getattr(args, "view", False):
+        if args.view:
             write_view_outputs(args, out_dir, [])
     if result.error is not None:
         print(f"sabotsep: integration failed: {result.error}", file=sys.stderr)
@@ -729,9 +730,9 @@ def run_summary(result: SimulationResult, case: Case) -> str:
     return "\n".join(lines)
 
 
-def _check_placement(args: argparse.Namespace) -> None:
-    """Where a study runs: refused where an option given would go unused
-    (sabotsep.study.executors.unused_choice), before anything runs."""
+def _check_study_options(args: argparse.Namespace) -> None:
+    """Refused before anything runs: an option given that another would
+    leave unused (where the study runs: sabotsep.study.executors.unused_choice)."""
     from sabotsep.study.executors import SCHEDULER_ENV, unused_choice
 
     chosen = [n for n in ("scheduler", "scheduler_file", "workers", "threads") if getattr(args, n)]
@@ -740,6 +741,10 @@ def _check_placement(args: argparse.Namespace) -> None:
         used, over = (f"--{n.replace('_', '-')}" for n in unused)
         raise UsageError(f"{used} with {over}: {over} runs the chunks, so {used} would be unused")
     from_environment = os.environ.get(SCHEDULER_ENV) and args.workers is None
+    if args.resume and args.force:
+        raise UsageError(
+            "--resume with --force: --force starts the study again, so --resume would be unused"
+        )
     if args.connect_timeout is not None and not (
         args.scheduler or args.scheduler_file or from_environment
     ):
@@ -812,7 +817,7 @@ def command_sweep(args: argparse.Namespace) -> int:
     from sabotsep.study.api import sweep
 
     args.out = _out_dir(args, "-sweep")
-    _check_placement(args)
+    _check_study_options(args)
     case = prepare_case(args)
     _run_study_command(
         lambda: sweep(
@@ -833,7 +838,7 @@ def command_montecarlo(args: argparse.Namespace) -> int:
     from sabotsep.study.result import CONVERGENCE_PNG, STATISTICS_JSON
 
     args.out = _out_dir(args, "-montecarlo")
-    _check_placement(args)
+    _check_study_options(args)
     case = prepare_case(args)
     _run_study_command(
         lambda: montecarlo(
@@ -886,7 +891,10 @@ def write_view_outputs(args: argparse.Namespace, result_dir: Path, plates: list[
 
     try:
         with output_folder(args, result_dir, "view", option="view", adds=VIEW_OUTPUTS):
-            paths = write_view(result_dir, plates, plotly=getattr(args, "plotly", "inline"))
+            mode = (
+                {} if args.plotly is None else {"plotly": args.plotly}
+            )  # else write_view's default
+            paths = write_view(result_dir, plates, **mode)
     except ViewError as err:
         raise UsageError(str(err)) from None
     for path in paths.values():
