@@ -19,20 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.5): revision 8f3e186, the
-# last stop that landed, installed in its own environment and run by this
-# script (10,000 samples) on the machine of the figures in §1.0.5,
-# alternating with this tree: its median run of three. The machine's speed
-# moves by a fifth within minutes.
+# The previous version (docs/performance.md §1.0.6): revision 93e6f53, the
+# last stop that landed, installed in its own environment and run by its
+# own copy of this script (10,000 samples), alternating with this tree: the
+# median of three runs, phase by phase. The machine's speed moves by a
+# fifth within minutes.
 PREVIOUS = {
-    "command wall": 20.87,
-    "imports (case, study)": 0.43,
+    "command wall": 23.11,
+    "imports (case, study)": 0.56,
     "case": 0.00,
-    "draws": 0.15,
-    "problem JSON": 0.21,
-    "core batch, 2 threads": 17.15,
-    "statistics": 0.15,
-    "convergence figure": 0.87,
+    "draws": 0.16,
+    "problem JSON": 0.24,
+    "core batch, 2 threads": 18.61,
+    "statistics": 0.17,
+    "convergence figure": 0.92,
 }
 TARGET_S = 20.0
 
