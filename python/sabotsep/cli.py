@@ -733,21 +733,19 @@ def run_summary(result: SimulationResult, case: Case) -> str:
 def _check_study_options(args: argparse.Namespace) -> None:
     """Refused before anything runs: an option given that another would
     leave unused (where the study runs: sabotsep.study.executors.unused_choice)."""
-    from sabotsep.study.executors import SCHEDULER_ENV, unused_choice
+    from sabotsep.study.executors import cluster_address, unused_choice
 
     chosen = [n for n in ("scheduler", "scheduler_file", "workers", "threads") if getattr(args, n)]
     unused = unused_choice(chosen)
     if unused is not None:
         used, over = (f"--{n.replace('_', '-')}" for n in unused)
         raise UsageError(f"{used} with {over}: {over} runs the chunks, so {used} would be unused")
-    from_environment = os.environ.get(SCHEDULER_ENV) and args.workers is None
     if args.resume and args.force:
         raise UsageError(
             "--resume with --force: --force starts the study again, so --resume would be unused"
         )
-    if args.connect_timeout is not None and not (
-        args.scheduler or args.scheduler_file or from_environment
-    ):
+    on_scheduler = args.scheduler_file or cluster_address(args.scheduler, args.workers)
+    if args.connect_timeout is not None and not on_scheduler:
         raise UsageError(
             "--connect-timeout: is for --scheduler or --scheduler-file (no scheduler was given)"
         )

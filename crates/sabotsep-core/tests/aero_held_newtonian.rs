@@ -1,9 +1,9 @@
 //! The Newtonian load of free flight on held shadowing pieces (model.md
-//! §3.9): on its own piece it is the load; past a switch it is the held
-//! piece's integral continued, against quadrature of the continued pressure
-//! over the held piece's azimuths (ends found by bisection on V·n̂, not by
-//! the closed form's roots); and `holds_across` refuses exactly the pieces
-//! bounded by roots that cease to exist.
+//! §3.9): on its own pieces the held load is the load, for winds over the
+//! whole sphere. Past a switch (the held arcs against quadrature, and the
+//! pieces `holds_across` refuses) is the unit test
+//! `a_held_arc_is_its_pieces_integral_continued_past_the_switch` in
+//! `aero/newtonian.rs`, which reaches the arcs' private pieces.
 
 use nalgebra::Vector3;
 use sabotsep_core::sim::problem::Problem;

@@ -87,10 +87,11 @@ def sweep(
     resolved = _case(case, overrides)
     patcher = CasePatcher(resolved)
     axes = _axes(vary, patcher, python)
+    used_seed = DEFAULT_SEED if seed is None else seed
     if design == "lhs":
         if samples is None:
             raise StudyError(f"{name['design']} lhs needs {name['samples']} N")
-        rows = lhs_design(axes, samples, DEFAULT_SEED if seed is None else seed, python)
+        rows = lhs_design(axes, samples, used_seed, python)
     elif design == "grid":
         for given, value in (("samples", samples), ("seed", seed)):
             if value is not None:
@@ -101,7 +102,7 @@ def sweep(
         rows = grid_design(axes, python)
     else:
         raise StudyError(f"design {design!r}: expected 'grid' or 'lhs'")
-    extra = {"design": design, "seed": DEFAULT_SEED if seed is None else seed}
+    extra = {"design": design, "seed": used_seed}
     study = Study("sweep", patcher, rows, _stations(stations), chunk, extra)
     return _execute(
         study,

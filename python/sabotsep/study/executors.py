@@ -22,6 +22,9 @@ Columns = dict[str, Any]  # name -> the core's array (or list, for "error"), one
 OnDone = Callable[[int, Columns], None]
 
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+# Core threads of a chunk run by a worker process or a Dask task, unless told:
+# the workers, not the chunk, use the machine's cores.
+THREADS_PER_TASK = 1
 
 
 class SchedulerUnreachable(RuntimeError):
@@ -116,7 +119,7 @@ class ProcessExecutor:
         if workers < 1:
             raise ValueError(f"--workers {workers}: expected at least 1")
         self.workers = workers
-        self.threads = 1 if threads is None else threads
+        self.threads = THREADS_PER_TASK if threads is None else threads
         self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupt)
 
     def run(self, chunks: Iterable[Chunk], stations_m: list[float], on_done: OnDone) -> None:
@@ -164,7 +167,7 @@ class DaskExecutor:
                 ) from None
         self.owns_client = not isinstance(address, Client)
         self.retries = retries
-        self.threads_per_task = 1 if threads_per_task is None else threads_per_task
+        self.threads_per_task = THREADS_PER_TASK if threads_per_task is None else threads_per_task
 
     def _slots(self) -> int:
         info = self.client.scheduler_info()
@@ -231,6 +234,12 @@ def unused_choice(chosen: Iterable[str]) -> tuple[str, str] | None:
     return None
 
 
+def cluster_address(scheduler: str | None, workers: int | None) -> str | None:
+    """The Dask scheduler a command-line study reaches by address: --scheduler,
+    else DASK_SCHEDULER_ADDRESS unless --workers says to run locally."""
+    return scheduler or (os.environ.get(SCHEDULER_ENV) if workers is None else None)
+
+
 def make_executor(
     workers: int | None = None,
     scheduler: str | None = None,
@@ -247,9 +256,9 @@ def make_executor(
         return DaskExecutor(
             None, scheduler_file=scheduler_file, connect_timeout=wait, threads_per_task=threads
         )
-    if workers is not None:
-        return ProcessExecutor(workers, threads)
-    address = scheduler or os.environ.get(SCHEDULER_ENV)
+    address = cluster_address(scheduler, workers)
     if address:
         return DaskExecutor(address, connect_timeout=wait, threads_per_task=threads)
+    if workers is not None:
+        return ProcessExecutor(workers, threads)
     return ThreadExecutor(threads)

@@ -394,7 +394,7 @@ const WET_AT_HIGH_END: u64 = 8;
 const AT_LOW_END: u64 = ARC + WET_AT_LOW_END;
 const AT_HIGH_END: u64 = ARC + WET_AT_HIGH_END;
 /// Both ends wet, the dry arc outside the range: wetted all over, as `WET`.
-const BOTH_ENDS: u64 = 2 + WET_AT_LOW_END + WET_AT_HIGH_END;
+const BOTH_ENDS: u64 = ARC + WET_AT_LOW_END + WET_AT_HIGH_END;
 /// Both ends wet, the dry arc inside the range: two wetted intervals.
 const SPLIT: u64 = BOTH_ENDS + 1;
 
