@@ -19,20 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.6): revision 93e6f53, the
+# The previous version (docs/performance.md §1.0.7): revision 659505b, the
 # last stop that landed, installed in its own environment and run by its
 # own copy of this script (10,000 samples), alternating with this tree: the
 # median of three runs, phase by phase. The machine's speed moves by a
 # fifth within minutes.
 PREVIOUS = {
-    "command wall": 23.11,
-    "imports (case, study)": 0.56,
+    "command wall": 20.48,
+    "imports (case, study)": 0.42,
     "case": 0.00,
-    "draws": 0.16,
-    "problem JSON": 0.24,
-    "core batch, 2 threads": 18.61,
-    "statistics": 0.17,
-    "convergence figure": 0.92,
+    "draws": 0.15,
+    "problem JSON": 0.21,
+    "core batch, 2 threads": 16.76,
+    "statistics": 0.18,
+    "convergence figure": 0.91,
 }
 TARGET_S = 20.0
 

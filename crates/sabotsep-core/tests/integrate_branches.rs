@@ -305,3 +305,108 @@ fn a_held_kink_ends_the_step_on_its_dense_output_and_keeps_the_accuracy() {
         assert!(held_evals < cut_evals, "{held_evals} >= {cut_evals}");
     }
 }
+
+/// Four parts y_k′ = max(0, sin ω(t − φ_k)) whose kinks come in clusters
+/// (the φ_k a few 10⁻⁴ apart, like the petals of a Monte Carlo sample),
+/// each part held on the piece of its step's start (model.md §3.9).
+struct ClusteredLobes {
+    omega: f64,
+    phases: [f64; 4],
+    hold: Option<[u64; 4]>,
+    left: Option<f64>,
+}
+
+impl ClusteredLobes {
+    fn piece(&self, t: f64, k: usize) -> u64 {
+        u64::from((self.omega * (t - self.phases[k])).sin() < 0.0)
+    }
+
+    /// ∫₀ᵀ max(0, sin ω(t − φ)) dt in closed form: 2 per whole period of
+    /// u = ω(t − φ), and 1 − cos u over the positive half of a part one.
+    fn exact(&self, t_end: f64, k: usize) -> f64 {
+        let antiderivative = |u: f64| {
+            let period = std::f64::consts::TAU;
+            let (whole, v) = ((u / period).floor(), u.rem_euclid(period));
+            2.0 * whole
+                + if v < std::f64::consts::PI {
+                    1.0 - v.cos()
+                } else {
+                    2.0
+                }
+        };
+        let phase = self.phases[k];
+        (antiderivative(self.omega * (t_end - phase)) - antiderivative(-self.omega * phase))
+            / self.omega
+    }
+}
+
+impl OdeSystem for ClusteredLobes {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&mut self, t: f64, _y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
+        for (k, d) in dydt.iter_mut().enumerate() {
+            let own = self.piece(t, k);
+            let piece = self.hold.map_or(own, |h| h[k]);
+            if piece != own && self.left.is_none_or(|l| t < l) {
+                self.left = Some(t);
+            }
+            *d = if piece == 0 {
+                (self.omega * (t - self.phases[k])).sin()
+            } else {
+                0.0
+            };
+        }
+        Ok(())
+    }
+    fn branch_parts(&self) -> usize {
+        4
+    }
+    fn branch(&mut self, t: f64, _y: &[f64], part: usize) -> Option<u64> {
+        Some(self.piece(t, part))
+    }
+    fn hold_branches(&mut self, tokens: Option<&[u64]>) {
+        self.hold = tokens.map(|t| [t[0], t[1], t[2], t[3]]);
+    }
+    fn holds_across(&self, _part: usize, _from: u64, _to: u64) -> bool {
+        true
+    }
+    fn left_held_branch(&mut self) -> Option<f64> {
+        self.left.take()
+    }
+}
+
+#[test]
+fn clustered_switches_are_reached_by_short_steps_and_keep_the_accuracy() {
+    // Each part has 15 kinks in (0, 10), at t = φ_k + jπ/5; the four parts'
+    // kinks of one j lie within 9·10⁻⁴ of each other.
+    let phases = [0.0, 2e-4, 5e-4, 9e-4];
+    let tab = builtin("dop853").unwrap();
+    for tol in [1e-6, 1e-8, 1e-10] {
+        let mut sys = ClusteredLobes {
+            omega: 5.0,
+            phases,
+            hold: None,
+            left: None,
+        };
+        let sol = solve(&mut sys, &tab, (0.0, 10.0), &[0.0; 4], &options(tol)).unwrap();
+        let worst = (0..4)
+            .map(|k| (sol.y_last().unwrap()[k] - sys.exact(10.0, k)).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "tol {tol:e}: error {worst:.1e}, {} steps ({} short, {} at a switch, {} rejected), \
+             {} evaluations",
+            sol.n_steps, sol.n_short, sol.n_cut, sol.n_rejected, sol.n_fevals
+        );
+        assert!(worst <= 10.0 * tol, "tol {tol:e}: error {worst:e}");
+        // Every one of the 60 kinks ends a step.
+        assert!(sol.n_cut >= 60, "{} steps ended at a switch", sol.n_cut);
+        // The long step meets each cluster's first kink; the three after it
+        // are each within 2 % of that step and are reached by short steps.
+        assert!(
+            sol.n_short >= 3 * 15,
+            "tol {tol:e}: {} short steps",
+            sol.n_short
+        );
+    }
+}

@@ -15,6 +15,10 @@ use super::events::Step;
 use super::stepper::Workspace;
 use super::system::OdeSystem;
 
+/// The fraction of the step the next switches are predicted to (model.md
+/// §3.9, *Short steps*): a short step ends `SHORT_MARGIN` past its prediction.
+const PREDICT_FRACTION: f64 = 1e-4;
+
 /// The fractions of the step a switch's bracket is narrowed to (model.md
 /// §3.9), for the relative tolerance `rtol`: (jump, held kink). Carried
 /// across a bracket δ on the old branch, the state errs by δ·|Δf| at a jump
@@ -62,6 +66,10 @@ pub(crate) struct BranchWatch {
     /// the branches past it are in `past`.
     cut: Option<(f64, f64)>,
     past: Vec<u64>,
+    /// The switches after the located one on the same dense output, each as
+    /// the first time located past it: where short steps end (model.md
+    /// §3.9, *Short steps*).
+    predicted: Vec<f64>,
     y_dense: Vec<f64>,
     /// Branch evaluations made (one part each), for the run's counts.
     pub(crate) n_evals: usize,
@@ -90,6 +98,7 @@ impl BranchWatch {
             at_start,
             changed: Vec::with_capacity(parts),
             cut: None,
+            predicted: Vec::new(),
             y_dense: vec![0.0; y.len()],
         }
     }
@@ -148,17 +157,23 @@ impl BranchWatch {
     /// again: the next one starts on the branch found past the switch
     /// (chasing the switch on the shorter step's own dense output, a
     /// rounding error away, would take steps of ~1e-15 s).
+    ///
+    /// `extended`: the dense output is the method's own continuous
+    /// extension, accurate enough to end the step on. `predict`: also
+    /// locate the switches after this one on the same dense output, up to
+    /// this time past it.
     pub(crate) fn locate<S: OdeSystem>(
         &mut self,
         sys: &mut S,
         ws: &Workspace,
         step: Step,
+        extended: bool,
+        predict: Option<f64>,
     ) -> Verdict {
         let Step {
             t, t_new, hs, y, ..
         } = step;
         let tol = self.tol(t, hs);
-        let extended = ws.dense_is_extended(t, hs);
         // Did the step's stages hold every part past the switch on its
         // start's branch across it? Then the dense output is the solution up
         // to the switch, if it is the method's continuous extension (the
@@ -188,11 +203,20 @@ impl BranchWatch {
         let mut changed = std::mem::take(&mut self.changed);
         let mut past = std::mem::take(&mut self.past);
         let mut held = false;
+        let at_start = self.at_start.clone();
         for width in [kink_tol, tol] {
             if width > tol && !may_hold {
                 continue;
             }
-            bracket = self.bisect(sys, ws, step, bracket, width, &mut changed, &mut y_dense);
+            bracket = self.bisect(
+                sys,
+                ws,
+                step,
+                (bracket, width),
+                &at_start,
+                &mut changed,
+                &mut y_dense,
+            );
             past.clone_from(&self.at_end);
             if bracket.1 != t_new {
                 // The branches at `after`: the unchanged parts on their
@@ -212,8 +236,14 @@ impl BranchWatch {
         self.past = past;
         self.changed = changed;
         self.y_dense = y_dense;
+        if predict.is_some() {
+            self.predicted.clear();
+        }
         if (t_new - after).abs() <= tol {
             return Verdict::Take;
+        }
+        if let Some(window) = predict {
+            self.predict(sys, ws, step, after, window);
         }
         // A switch at the step's start ends the step there, to start again
         // past it: a part held across it kept the old branch in every stage.
@@ -235,14 +265,15 @@ impl BranchWatch {
     /// left were still on theirs at that probe, which becomes the bracket's
     /// end: their switches lie past it, so they are asked no more (and
     /// `changed` keeps only the parts that may switch inside the bracket).
+    /// `from`: each part's branch before the switch.
     #[allow(clippy::too_many_arguments)]
     fn bisect<S: OdeSystem>(
         &mut self,
         sys: &mut S,
         ws: &Workspace,
         step: Step,
-        (mut before, mut after): (f64, f64),
-        width: f64,
+        ((mut before, mut after), width): ((f64, f64), f64),
+        from: &[u64],
         changed: &mut Vec<usize>,
         y_dense: &mut [f64],
     ) -> (f64, f64) {
@@ -251,7 +282,7 @@ impl BranchWatch {
             ws.dense(step.t, step.hs, step.y, mid, y_dense);
             let moved = changed
                 .iter()
-                .position(|&k| self.probe(sys, mid, y_dense, k) != self.at_start[k]);
+                .position(|&k| self.probe(sys, mid, y_dense, k) != from[k]);
             if let Some(i) = moved {
                 changed.drain(..i);
                 after = mid;
@@ -260,6 +291,88 @@ impl BranchWatch {
             }
         }
         (before, after)
+    }
+
+    /// The switches after the one located at `after` on the step's dense
+    /// output (model.md §3.9, *Short steps*): from the branches past it, the
+    /// first time each next switch is located past, to `PREDICT_FRACTION`
+    /// of the step, each within `window` of the one before, until the
+    /// step's end. Past the first switch this dense output holds that part
+    /// on its old piece, so these are predictions: the short steps they
+    /// size are checked like any other.
+    fn predict<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        ws: &Workspace,
+        step: Step,
+        after: f64,
+        window: f64,
+    ) {
+        let Step {
+            t, t_new, hs, y, ..
+        } = step;
+        let width = PREDICT_FRACTION * hs.abs() + self.tol(t, hs);
+        let dir = hs.signum();
+        let mut y_dense = std::mem::take(&mut self.y_dense);
+        let mut from = self.past.clone();
+        let mut start = after;
+        for _ in 0..2 * from.len() {
+            // Only a switch a short step from the last one could reach.
+            let end = if (start + dir * window - t_new) * dir < 0.0 {
+                start + dir * window
+            } else {
+                t_new
+            };
+            let mut changed: Vec<usize> = if end == t_new {
+                (0..from.len())
+                    .filter(|&k| self.at_end[k] != from[k])
+                    .collect()
+            } else {
+                ws.dense(t, hs, y, end, &mut y_dense);
+                (0..from.len())
+                    .filter(|&k| self.probe(sys, end, &y_dense, k) != from[k])
+                    .collect()
+            };
+            if changed.is_empty() {
+                break;
+            }
+            let bracket = ((start, end), width);
+            let (_, next) = self.bisect(sys, ws, step, bracket, &from, &mut changed, &mut y_dense);
+            if (t_new - next).abs() <= width {
+                break;
+            }
+            self.predicted.push(next);
+            ws.dense(t, hs, y, next, &mut y_dense);
+            for &k in &changed {
+                from[k] = self.probe(sys, next, &y_dense, k);
+            }
+            start = next;
+        }
+        self.y_dense = y_dense;
+    }
+
+    /// The first predicted switch ahead of `t` in the direction `dir`.
+    pub(crate) fn next_predicted(&self, t: f64, dir: f64) -> Option<f64> {
+        self.predicted
+            .iter()
+            .copied()
+            .find(|&ts| (ts - t) * dir > 0.0)
+    }
+
+    /// Drop the predictions a short step to `t_end` reached: it found
+    /// their switch, or none was there.
+    pub(crate) fn reached_predictions(&mut self, t_end: f64, dir: f64) {
+        self.predicted.retain(|&ts| (ts - t_end) * dir > 0.0);
+    }
+
+    /// Forget the predictions (a long step was taken past them).
+    pub(crate) fn forget_predictions(&mut self) {
+        self.predicted.clear();
+    }
+
+    /// Is a cut pending: is the next step the retake that ends before it?
+    pub(crate) fn cut_pending(&self) -> bool {
+        self.cut.is_some()
     }
 
     /// The checked step is taken: its end's branch is the next step's

@@ -1,6 +1,7 @@
 //! The built-in tables (model.md §3.2): Fehlberg's pairs from
 //! `data/tableaus`, Dormand-Prince 5(4), Verner 6(5) and DOP853 8(5,3)
-//! from `tables/`.
+//! from `tables/`; and the driver's own pair for short steps between
+//! switches, Bogacki-Shampine 3(2) (model.md §3.9).
 
 use super::tableau::{Tableau, TableauError};
 use std::sync::OnceLock;
@@ -43,6 +44,16 @@ pub fn builtin(name: &str) -> Result<Tableau, TableauError> {
     }
 }
 
+/// The pair the driver takes a short step between two nearby switches
+/// with (model.md §3.9, *Short steps*): not a method a case names.
+pub(crate) fn short_step_pair() -> &'static Tableau {
+    static PARSED: OnceLock<Tableau> = OnceLock::new();
+    PARSED.get_or_init(|| {
+        Tableau::from_json_str(include_str!("tables/bs32.json"))
+            .expect("the shipped Bogacki-Shampine table is valid")
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -53,6 +64,8 @@ mod tests {
             let t = builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_eq!(t.key(), name);
         }
+        let short = short_step_pair();
+        assert_eq!((short.stages(), short.fsal()), (4, true));
         assert!(matches!(
             builtin("rk4"),
             Err(TableauError::UnknownBuiltin { .. })

@@ -3,6 +3,7 @@
 //! own modules.
 
 use super::branches::{BranchWatch, Verdict};
+use super::builtin::short_step_pair;
 use super::controller::StepControl;
 use super::estimate::ErrorRows;
 use super::events::{refine_terminal, EventTracker, Step};
@@ -16,6 +17,36 @@ use crate::finite::first_non_finite;
 
 /// How a step whose stage the right-hand side refused is shortened.
 const STAGE_FAILURE_SHRINK: f64 = 0.25;
+
+/// A step to the next switch predicted inside the last long step, or the
+/// retake that ends before a cut, is taken with the short-step pair when it
+/// is at most this fraction of the long step (model.md §3.9, *Short steps*).
+const SHORT_RATIO: f64 = 0.02;
+/// How far past its predicted switch a short step ends, as a fraction of
+/// its length: the prediction holds the earlier switch's part on its old
+/// piece.
+const SHORT_MARGIN: f64 = 0.1;
+
+/// The short-step pair's weights and error rows (model.md §3.9).
+struct ShortPair {
+    tab: &'static Tableau,
+    w: Vec<f64>,
+    e: ErrorRows,
+    fsal_reuse: bool,
+}
+
+impl ShortPair {
+    fn new() -> Self {
+        let tab = short_step_pair();
+        let w = tab.higher_weights().to_vec();
+        Self {
+            tab,
+            e: ErrorRows::new(tab, Propagate::Higher),
+            fsal_reuse: tab.last_stage_is_end(&w),
+            w,
+        }
+    }
+}
 
 /// The weights of the solution carried forward.
 fn propagated(tab: &Tableau, propagate: Propagate) -> &[f64] {
@@ -78,14 +109,15 @@ enum Tried {
     Passed(Passed),
 }
 
-/// A step that passed: its end, signed size, the next step's size and what
-/// the branch check said.
+/// A step that passed: its end, signed size, the next step's size, what
+/// the branch check said and whether it was a short step.
 #[derive(Clone, Copy)]
 struct Passed {
     t_new: f64,
     hs: f64,
     h_next: f64,
     verdict: Verdict,
+    short: bool,
 }
 
 /// An adaptive solve in progress: the stepping state, the controller, and
@@ -116,6 +148,12 @@ struct Run<'a> {
     branches: BranchWatch,
     /// Accepted steps need dense output (events, `t_eval` or branches).
     interpolates: bool,
+    /// The short-step pair, where steps end at switches on the method's
+    /// continuous extension (model.md §3.9, *Short steps*).
+    short: Option<ShortPair>,
+    /// The last short attempt failed its error test: the long method
+    /// takes the step.
+    short_refused: bool,
     out: Output<'a>,
     sol: Solution,
 }
@@ -156,6 +194,7 @@ impl<'a> Run<'a> {
         }
         let interpolates =
             !sys.event_specs().is_empty() || opts.t_eval.is_some() || branches.active();
+        let short = (branches.active() && ws.has_extension()).then(ShortPair::new);
         let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
 
         if let Err(source) = sys.rhs(t0, y0, &mut ws.k[..n]) {
@@ -206,6 +245,8 @@ impl<'a> Run<'a> {
             events,
             branches,
             interpolates,
+            short,
+            short_refused: false,
             out,
             sol,
         })
@@ -235,6 +276,12 @@ impl<'a> Run<'a> {
         }
         self.attempts += 1;
         let mut h = self.h.min(self.h_max).max(h_floor);
+        let short_h = self.short_size(t, h).map(|hs| hs.max(h_floor));
+        self.short_refused = false;
+        let short = short_h.is_some();
+        if let Some(hs) = short_h {
+            h = hs;
+        }
         let remaining = (self.t_end - t).abs();
         let last = h >= remaining;
         if last {
@@ -242,12 +289,26 @@ impl<'a> Run<'a> {
         }
         let hs = self.dir * h; // signed step
         let t_new = if last { self.t_end } else { t + hs };
-        let attempt = Attempt {
-            tab: self.tab,
-            w: &self.w,
-            e: &self.e,
-            fsal_reuse: self.fsal_reuse,
-            opts,
+        let attempt = match (&self.short, short) {
+            (Some(pair), true) => {
+                // The extension formed for an earlier attempt from t is not
+                // this step's.
+                self.ws.forget_extension();
+                Attempt {
+                    tab: pair.tab,
+                    w: &pair.w,
+                    e: &pair.e,
+                    fsal_reuse: pair.fsal_reuse,
+                    opts,
+                }
+            }
+            _ => Attempt {
+                tab: self.tab,
+                w: &self.w,
+                e: &self.e,
+                fsal_reuse: self.fsal_reuse,
+                opts,
+            },
         };
         // Only this step's stages may report leaving a held branch.
         sys.left_held_branch();
@@ -264,6 +325,12 @@ impl<'a> Run<'a> {
             }
             Err(error) => return Err(error),
         };
+        if short && err > 1.0 {
+            // The short pair's error test failed: the long method takes it.
+            self.sol.n_rejected += 1;
+            self.short_refused = true;
+            return Ok(Tried::Again);
+        }
         let mut verdict = Verdict::Take;
         if err <= 1.0 && self.branches.active() {
             let step = Step {
@@ -279,7 +346,10 @@ impl<'a> Run<'a> {
             verdict = match self.branches.check_ends(sys, step) {
                 Some(v) => v,
                 None => {
-                    self.extend_dense(sys, hs)?;
+                    // A short step's cubic is its own continuous extension.
+                    if !short {
+                        self.extend_dense(sys, hs)?;
+                    }
                     let step = Step {
                         t,
                         t_new,
@@ -287,9 +357,18 @@ impl<'a> Run<'a> {
                         y: &self.y,
                         y_end: &self.ws.y_new,
                     };
-                    self.branches.locate(sys, &self.ws, step)
+                    let extended = short || self.ws.dense_is_extended(t, hs);
+                    // Only a long step predicts the switches after this
+                    // one, as far as a short step could reach.
+                    let predict = (!short && self.short.is_some()).then_some(SHORT_RATIO * h);
+                    self.branches.locate(sys, &self.ws, step, extended, predict)
                 }
             };
+            if short {
+                self.branches.reached_predictions(t_new, self.dir);
+            } else if !matches!(verdict, Verdict::CutAt(_) | Verdict::TruncateAt { .. }) {
+                self.branches.forget_predictions();
+            }
             // A stage that left its held branch before the switch located
             // between the step's ends (or with none located) saw a switch the
             // ends cannot: the step is taken again, ending at that stage.
@@ -324,7 +403,12 @@ impl<'a> Run<'a> {
             Verdict::TruncateAt { end, .. } => (end, end - t),
             _ => (t_new, hs),
         };
-        let (accepted, h_next) = self.ctl.decide(h, err);
+        // A short step leaves the long method's next size as it was.
+        let (accepted, h_next) = if short {
+            (true, self.h)
+        } else {
+            self.ctl.decide(h, err)
+        };
         if opts.record_steps {
             self.sol.step_log.push(StepRecord {
                 t,
@@ -339,6 +423,7 @@ impl<'a> Run<'a> {
                 hs,
                 h_next,
                 verdict,
+                short,
             }));
         }
         self.sol.n_rejected += 1;
@@ -362,6 +447,25 @@ impl<'a> Run<'a> {
         Ok(Tried::Again)
     }
 
+    /// The size of a short step from `t` whose long step would be `h`
+    /// (model.md §3.9, *Short steps*): the retake that ends before a cut,
+    /// or a step to just past the next switch predicted inside the last
+    /// long step, when it is at most `SHORT_RATIO` of the long one.
+    fn short_size(&self, t: f64, h: f64) -> Option<f64> {
+        if self.short.is_none() || self.short_refused {
+            return None;
+        }
+        let size = if self.branches.cut_pending() {
+            // `h` is the retake; the attempt that found the cut was h_resume.
+            (h <= SHORT_RATIO * self.h_resume).then_some(h)?
+        } else {
+            let ts = self.branches.next_predicted(t, self.dir)?;
+            let size = (ts - t).abs() * (1.0 + SHORT_MARGIN);
+            (size <= SHORT_RATIO * h).then_some(size)?
+        };
+        Some(size)
+    }
+
     /// The dense output's extra stages for the step of size `hs` from the
     /// current state (counted as evaluations).
     fn extend_dense<S: OdeSystem>(&mut self, sys: &mut S, hs: f64) -> Result<(), SolveError> {
@@ -383,8 +487,13 @@ impl<'a> Run<'a> {
             hs,
             h_next,
             verdict,
+            short,
         } = p;
+        // The dense output the step's events and rows are read on is the
+        // method's own: DOP853's extension, or a short step's cubic.
+        let dense_final = short || self.ws.dense_is_extended(t, hs);
         self.sol.n_steps += 1;
+        self.sol.n_short += usize::from(short);
         let truncated = matches!(verdict, Verdict::TruncateAt { .. });
         let y_end = if truncated {
             &self.y_end
@@ -400,7 +509,7 @@ impl<'a> Run<'a> {
             Verdict::TakeAndRestartAt(_) | Verdict::TruncateAt { .. }
         );
         let needs_dense = crossed || restarts || self.out.wants_inside(t_new, self.dir);
-        if self.interpolates && needs_dense && !self.ws.dense_is_extended(t, hs) {
+        if self.interpolates && needs_dense && !dense_final {
             self.extend_dense(sys, hs)?;
         }
         let step = Step {
@@ -421,7 +530,7 @@ impl<'a> Run<'a> {
         if let Some((i, t_dense)) = stop {
             // The continuous extension is as accurate as the step's end: the
             // event stands where it put it (model.md §3.5).
-            if self.ws.dense_is_extended(t, hs) {
+            if short || self.ws.dense_is_extended(t, hs) {
                 stop_at_terminal(&mut self.sol, &self.out, i, None, &[]);
                 return Ok(true);
             }
@@ -514,8 +623,8 @@ impl Attempt<'_> {
         };
         if err <= 1.0 {
             if self.fsal_reuse {
-                let (_, last_k) = ws.k.split_at((s - 1) * n);
-                ws.f_new.copy_from_slice(last_k);
+                // The workspace may hold more stages than this pair's.
+                ws.f_new.copy_from_slice(&ws.k[(s - 1) * n..s * n]);
             } else {
                 sys.rhs(t_new, &ws.y_new, &mut ws.f_new)
                     .map_err(|source| SolveError::Rhs { t: t_new, source })?;

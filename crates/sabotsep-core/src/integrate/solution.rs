@@ -43,6 +43,9 @@ pub struct Solution {
     /// Branch evaluations (one part's load each) of the switch checks and
     /// their location (model.md §3.9), not in `n_fevals`.
     pub n_branch_evals: usize,
+    /// Steps (of `n_steps`) taken with the short-step pair between nearby
+    /// switches (model.md §3.9, *Short steps*).
+    pub n_short: usize,
     pub step_log: Vec<StepRecord>,
 }
 
@@ -59,6 +62,7 @@ impl Solution {
             n_cut: 0,
             n_fevals: 0,
             n_branch_evals: 0,
+            n_short: 0,
             step_log: Vec::new(),
         }
     }

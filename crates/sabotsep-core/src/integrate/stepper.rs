@@ -60,6 +60,18 @@ impl Workspace {
         );
     }
 
+    /// Whether this workspace forms DOP853's continuous extension.
+    pub(crate) fn has_extension(&self) -> bool {
+        self.extended.is_some()
+    }
+
+    /// Drop the extension formed for an earlier step attempt.
+    pub(crate) fn forget_extension(&mut self) {
+        if let Some(ext) = self.extended.as_mut() {
+            ext.ready = None;
+        }
+    }
+
     /// Whether the dense output of the step (t, signed hs) is the method's
     /// continuous extension (not the cubic Hermite of §3.5).
     pub(crate) fn dense_is_extended(&self, t: f64, hs: f64) -> bool {
