@@ -387,7 +387,8 @@ impl<'a> Run<'a> {
             match verdict {
                 Verdict::CutAt(t_cut) => {
                     self.sol.n_cut += 1;
-                    self.h_resume = h;
+                    // Past the cut, the long method resumes its own size.
+                    self.h_resume = if short { self.h } else { h };
                     self.h = (t_cut - t).abs();
                     return Ok(Tried::Again);
                 }
@@ -456,7 +457,7 @@ impl<'a> Run<'a> {
             return None;
         }
         let size = if self.branches.cut_pending() {
-            // `h` is the retake; the attempt that found the cut was h_resume.
+            // `h` is the retake; h_resume is the long step that met the cut.
             (h <= SHORT_RATIO * self.h_resume).then_some(h)?
         } else {
             let ts = self.branches.next_predicted(t, self.dir)?;
