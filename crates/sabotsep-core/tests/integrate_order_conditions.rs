@@ -60,8 +60,13 @@ fn plain_residuals(tab: &Tableau, w: &[f64], trees: &[Tree], max: usize) -> Vec<
 #[test]
 fn every_shipped_table_has_its_orders_and_no_more() {
     let trees = rooted_trees();
-    for name in builtin_names() {
-        let tab = builtin(name).unwrap();
+    // The driver's short-step pair (model.md §3.9) is shipped beside them.
+    let short = include_str!("../src/integrate/tables/bs32.json");
+    let tables = builtin_names()
+        .into_iter()
+        .map(|name| (name, builtin(name).unwrap()))
+        .chain([("bs32", Tableau::from_json_str(short).unwrap())]);
+    for (name, tab) in tables {
         let mut rows = vec![
             ("b", tab.b().to_vec(), tab.order_b() as usize),
             ("bhat", tab.bhat().to_vec(), tab.order_bhat() as usize),
