@@ -318,6 +318,13 @@ impl<'a> Run<'a> {
             // A stage outside the model's domain (a trial state a shorter
             // step would not reach) rejects the step; at the smallest step
             // the right-hand side's own error is reported (model.md §3.3).
+            // A short step's refused stage leaves the step, and its size,
+            // to the long method.
+            Err(SolveError::Rhs { .. }) if short => {
+                self.sol.n_rejected += 1;
+                self.short_refused = true;
+                return Ok(Tried::Again);
+            }
             Err(SolveError::Rhs { .. }) if h * STAGE_FAILURE_SHRINK >= h_floor => {
                 self.sol.n_rejected += 1;
                 self.h = h * STAGE_FAILURE_SHRINK;
