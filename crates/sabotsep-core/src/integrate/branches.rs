@@ -236,9 +236,6 @@ impl BranchWatch {
         self.past = past;
         self.changed = changed;
         self.y_dense = y_dense;
-        if predict.is_some() {
-            self.predicted.clear();
-        }
         if (t_new - after).abs() <= tol {
             return Verdict::Take;
         }
@@ -299,7 +296,7 @@ impl BranchWatch {
     /// of the step, each within `window` of the one before, until the
     /// step's end. Past the first switch this dense output holds that part
     /// on its old piece, so these are predictions: the short steps they
-    /// size are checked like any other.
+    /// size are checked like any other. They replace the last step's.
     fn predict<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -311,6 +308,7 @@ impl BranchWatch {
         let Step {
             t, t_new, hs, y, ..
         } = step;
+        self.predicted.clear();
         let width = PREDICT_FRACTION * hs.abs() + self.tol(t, hs);
         let dir = hs.signum();
         let mut y_dense = std::mem::take(&mut self.y_dense);

@@ -27,21 +27,22 @@ const SHORT_RATIO: f64 = 0.02;
 /// piece.
 const SHORT_MARGIN: f64 = 0.1;
 
-/// The short-step pair's weights and error rows (model.md §3.9).
-struct ShortPair {
-    tab: &'static Tableau,
+/// An embedded pair as a solve steps with it: the table, the weights of
+/// the solution carried, the error rows, and whether the last stage is f at
+/// the step's end (the run's method, and the short-step pair of §3.9).
+struct Pair<'a> {
+    tab: &'a Tableau,
     w: Vec<f64>,
     e: ErrorRows,
     fsal_reuse: bool,
 }
 
-impl ShortPair {
-    fn new() -> Self {
-        let tab = short_step_pair();
-        let w = tab.higher_weights().to_vec();
+impl<'a> Pair<'a> {
+    fn new(tab: &'a Tableau, propagate: Propagate) -> Self {
+        let w = propagated(tab, propagate).to_vec();
         Self {
             tab,
-            e: ErrorRows::new(tab, Propagate::Higher),
+            e: ErrorRows::new(tab, propagate),
             fsal_reuse: tab.last_stage_is_end(&w),
             w,
         }
@@ -123,11 +124,9 @@ struct Passed {
 /// An adaptive solve in progress: the stepping state, the controller, and
 /// the watchers (events, branches, output) that act on accepted steps.
 struct Run<'a> {
-    tab: &'a Tableau,
+    /// The run's method.
+    main: Pair<'a>,
     opts: &'a Options,
-    w: Vec<f64>,
-    e: ErrorRows,
-    fsal_reuse: bool,
     h_max: f64,
     t_end: f64,
     dir: f64,
@@ -150,7 +149,7 @@ struct Run<'a> {
     interpolates: bool,
     /// The short-step pair, where steps end at switches on the method's
     /// continuous extension (model.md §3.9, *Short steps*).
-    short: Option<ShortPair>,
+    short: Option<Pair<'a>>,
     /// The last short attempt failed its error test: the long method
     /// takes the step.
     short_refused: bool,
@@ -176,12 +175,11 @@ impl<'a> Run<'a> {
         }
         let (t0, t_end) = t_span;
         let dir = (t_end - t0).signum();
-        let w = propagated(tab, opts.propagate).to_vec();
-        let e = ErrorRows::new(tab, opts.propagate);
+        let main = Pair::new(tab, opts.propagate);
         let ctl = StepControl::new(
             opts.controller,
             opts.exponent,
-            e.order(tab),
+            main.e.order(tab),
             opts.safety,
             opts.fac_min,
             opts.fac_max,
@@ -194,7 +192,8 @@ impl<'a> Run<'a> {
         }
         let interpolates =
             !sys.event_specs().is_empty() || opts.t_eval.is_some() || branches.active();
-        let short = (branches.active() && ws.has_extension()).then(ShortPair::new);
+        let short = (branches.active() && ws.has_extension())
+            .then(|| Pair::new(short_step_pair(), Propagate::Higher));
         let mut out = Output::new(opts.t_eval.as_deref(), n, &mut sol);
 
         if let Err(source) = sys.rhs(t0, y0, &mut ws.k[..n]) {
@@ -215,7 +214,7 @@ impl<'a> Run<'a> {
         let h_max = step_cap(tab, opts, t_span);
         let h = match opts.h0 {
             Some(h0) => h0,
-            None => match initial_step(sys, e.order(tab), t0, dir, y0, opts, &mut ws) {
+            None => match initial_step(sys, main.e.order(tab), t0, dir, y0, opts, &mut ws) {
                 Ok(h) => {
                     sol.n_fevals += 1;
                     h
@@ -225,11 +224,8 @@ impl<'a> Run<'a> {
         }
         .min(h_max);
         Ok(Self {
-            tab,
+            main,
             opts,
-            fsal_reuse: tab.last_stage_is_end(&w),
-            w,
-            e,
             h_max,
             t_end,
             dir,
@@ -289,27 +285,16 @@ impl<'a> Run<'a> {
         }
         let hs = self.dir * h; // signed step
         let t_new = if last { self.t_end } else { t + hs };
-        let attempt = match (&self.short, short) {
+        let pair = match (&self.short, short) {
             (Some(pair), true) => {
                 // The extension formed for an earlier attempt from t is not
                 // this step's.
                 self.ws.forget_extension();
-                Attempt {
-                    tab: pair.tab,
-                    w: &pair.w,
-                    e: &pair.e,
-                    fsal_reuse: pair.fsal_reuse,
-                    opts,
-                }
+                pair
             }
-            _ => Attempt {
-                tab: self.tab,
-                w: &self.w,
-                e: &self.e,
-                fsal_reuse: self.fsal_reuse,
-                opts,
-            },
+            _ => &self.main,
         };
+        let attempt = Attempt { pair, opts };
         // Only this step's stages may report leaving a held branch.
         sys.left_held_branch();
         let tried = attempt.run(sys, &mut self.ws, t, hs, t_new, &self.y, &mut self.sol);
@@ -318,13 +303,8 @@ impl<'a> Run<'a> {
             // A stage outside the model's domain (a trial state a shorter
             // step would not reach) rejects the step; at the smallest step
             // the right-hand side's own error is reported (model.md §3.3).
-            // A short step's refused stage leaves the step, and its size,
-            // to the long method.
-            Err(SolveError::Rhs { .. }) if short => {
-                self.sol.n_rejected += 1;
-                self.short_refused = true;
-                return Ok(Tried::Again);
-            }
+            // A short step's refused stage leaves the step to the long method.
+            Err(SolveError::Rhs { .. }) if short => return Ok(self.leave_to_long()),
             Err(SolveError::Rhs { .. }) if h * STAGE_FAILURE_SHRINK >= h_floor => {
                 self.sol.n_rejected += 1;
                 self.h = h * STAGE_FAILURE_SHRINK;
@@ -333,10 +313,7 @@ impl<'a> Run<'a> {
             Err(error) => return Err(error),
         };
         if short && err > 1.0 {
-            // The short pair's error test failed: the long method takes it.
-            self.sol.n_rejected += 1;
-            self.short_refused = true;
-            return Ok(Tried::Again);
+            return Ok(self.leave_to_long());
         }
         let mut verdict = Verdict::Take;
         if err <= 1.0 && self.branches.active() {
@@ -364,13 +341,14 @@ impl<'a> Run<'a> {
                         y: &self.y,
                         y_end: &self.ws.y_new,
                     };
-                    let extended = short || self.ws.dense_is_extended(t, hs);
+                    let extended = self.dense_is_final(short, t, hs);
                     // Only a long step predicts the switches after this
                     // one, as far as a short step could reach.
                     let predict = (!short && self.short.is_some()).then_some(SHORT_RATIO * h);
                     self.branches.locate(sys, &self.ws, step, extended, predict)
                 }
             };
+            // A long step's located switch predicts anew (`locate`).
             if short {
                 self.branches.reached_predictions(t_new, self.dir);
             } else if !matches!(verdict, Verdict::CutAt(_) | Verdict::TruncateAt { .. }) {
@@ -455,6 +433,23 @@ impl<'a> Run<'a> {
         Ok(Tried::Again)
     }
 
+    /// A short step failed its error test or had a stage refused: it is
+    /// counted as a rejection and the long method takes the step, at the
+    /// size it had (model.md §3.9, *Short steps*).
+    fn leave_to_long(&mut self) -> Tried {
+        self.sol.n_rejected += 1;
+        self.short_refused = true;
+        Tried::Again
+    }
+
+    /// Whether the dense output of the step (t, signed hs) is the method's
+    /// own continuous extension: DOP853's once formed, or a short step's
+    /// cubic (model.md §3.5, §3.9). Events and switches located on it
+    /// stand, and the step may end on it.
+    fn dense_is_final(&self, short: bool, t: f64, hs: f64) -> bool {
+        short || self.ws.dense_is_extended(t, hs)
+    }
+
     /// The size of a short step from `t` whose long step would be `h`
     /// (model.md §3.9, *Short steps*): the retake that ends before a cut,
     /// or a step to just past the next switch predicted inside the last
@@ -497,9 +492,6 @@ impl<'a> Run<'a> {
             verdict,
             short,
         } = p;
-        // The dense output the step's events and rows are read on is the
-        // method's own: DOP853's extension, or a short step's cubic.
-        let dense_final = short || self.ws.dense_is_extended(t, hs);
         self.sol.n_steps += 1;
         self.sol.n_short += usize::from(short);
         let truncated = matches!(verdict, Verdict::TruncateAt { .. });
@@ -517,7 +509,7 @@ impl<'a> Run<'a> {
             Verdict::TakeAndRestartAt(_) | Verdict::TruncateAt { .. }
         );
         let needs_dense = crossed || restarts || self.out.wants_inside(t_new, self.dir);
-        if self.interpolates && needs_dense && !dense_final {
+        if self.interpolates && needs_dense && !self.dense_is_final(short, t, hs) {
             self.extend_dense(sys, hs)?;
         }
         let step = Step {
@@ -538,12 +530,12 @@ impl<'a> Run<'a> {
         if let Some((i, t_dense)) = stop {
             // The continuous extension is as accurate as the step's end: the
             // event stands where it put it (model.md §3.5).
-            if short || self.ws.dense_is_extended(t, hs) {
+            if self.dense_is_final(short, t, hs) {
                 stop_at_terminal(&mut self.sol, &self.out, i, None, &[]);
                 return Ok(true);
             }
             let bracket = self.events.bracket(i);
-            let (tab, w, e) = (self.tab, &self.w, &self.e);
+            let (tab, w, e) = (self.main.tab, &self.main.w, &self.main.e);
             // The refinement takes real steps from the start; not the end.
             let step = Step {
                 t,
@@ -593,12 +585,9 @@ impl<'a> Run<'a> {
     }
 }
 
-/// What one step attempt needs besides the state.
+/// What one step attempt needs besides the state: the pair it steps with.
 struct Attempt<'a> {
-    tab: &'a Tableau,
-    w: &'a [f64],
-    e: &'a ErrorRows,
-    fsal_reuse: bool,
+    pair: &'a Pair<'a>,
     opts: &'a Options,
 }
 
@@ -617,20 +606,20 @@ impl Attempt<'_> {
         y: &[f64],
         sol: &mut Solution,
     ) -> Result<(f64, usize), SolveError> {
-        let (tab, o, s, n) = (self.tab, self.opts, self.tab.stages(), ws.n);
-        let bad_stage = rk_step(sys, tab, t, hs, y, self.w, self.e, ws)
+        let Pair { tab, w, e, .. } = self.pair;
+        let (o, s, n) = (self.opts, tab.stages(), ws.n);
+        let bad_stage = rk_step(sys, tab, t, hs, y, w, e, ws)
             .map_err(|source| SolveError::Rhs { t, source })?;
         sol.n_fevals += s - 1;
         let (mut err, mut worst) = match bad_stage {
             None => {
                 let (err, err2) = (&ws.err, &ws.err2);
-                self.e
-                    .scaled(o.norm, err, err2, y, &ws.y_new, o.rtol, &o.atol)
+                e.scaled(o.norm, err, err2, y, &ws.y_new, o.rtol, &o.atol)
             }
             Some(m) => (f64::INFINITY, m),
         };
         if err <= 1.0 {
-            if self.fsal_reuse {
+            if self.pair.fsal_reuse {
                 // The workspace may hold more stages than this pair's.
                 ws.f_new.copy_from_slice(&ws.k[(s - 1) * n..s * n]);
             } else {
