@@ -810,3 +810,28 @@ fn an_hvp_015_monte_carlo_sample_runs_to_its_end() {
     let tr = &out.trajectory;
     assert!(tr.n_steps < 500, "{} steps, {} cut", tr.n_steps, tr.n_cut);
 }
+
+#[test]
+fn a_monte_carlo_samples_rod_jump_follows_the_tolerance_across_its_lift_offs() {
+    // One of the default Monte Carlo draws of hvp_009 (release delays of
+    // 0–9 µs, petal 1 turning at 11 rad/s), as the case layer writes it,
+    // at its rtol 10⁻⁵ against itself at 10⁻¹¹. Its four lift-offs and hinge
+    // releases fall within 15 µs. With a contact dropped from the dynamics
+    // once it would pull, the stages of the step that locates each release
+    // met a kink there, and the rod's jump angle erred by 31× the tolerance
+    // (model.md §7.6.4).
+    let text = include_str!("data/hvp_009_asymmetric_sample.json");
+    let mut spec: ProblemSpec = serde_json::from_str(text).unwrap();
+    let jump = |spec: &ProblemSpec| {
+        let p = Problem::from_spec(spec).unwrap();
+        let out = simulate(&p);
+        assert_eq!(out.error, None);
+        summarise(&p, &out.trajectory, &[]).rod.jump_angle_rad
+    };
+    let run = jump(&spec);
+    spec.solver.rtol = 1e-11;
+    spec.solver.atol = 1e-13;
+    let reference = jump(&spec);
+    let error = (run - reference).abs() / reference.abs();
+    assert!(error <= 10.0 * 1e-5, "jump angle {run:e} vs {reference:e}: {error:.1e}");
+}

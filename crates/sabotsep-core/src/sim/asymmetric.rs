@@ -588,10 +588,11 @@ impl<'a> AsymmetricSystem<'a> {
         }
 
         // The coupled solve with every resting petal in contact gives the
-        // lift-off functions (the radial reactions); a sliding contact that
-        // would pull is dropped and the solve repeated (it releases at the
-        // located event). A pin is bilateral: it acts until its release
-        // event, as in symmetric discard (model.md §7.6.4).
+        // lift-off functions (the radial reactions) and the dynamics. Each
+        // contact, sliding or pinned, acts pulling or not until its located
+        // release (every one pushes at a phase start, `settle`): the
+        // stages past the event keep its formula, so f is smooth across the
+        // step that locates it (model.md §7.6.4).
         active.clear();
         active.extend(
             self.modes
@@ -607,20 +608,12 @@ impl<'a> AsymmetricSystem<'a> {
                 .as_ref()
                 .map_or(0.0, |c| r[k].dot(&c.normal))
         };
-        let mut sol =
+        let sol =
             solve_rod(&rod, &rod_mp, &mp, parts, held, active, reaction).ok_or_else(singular)?;
         for k in 0..n {
             if active[k] {
                 petals[k].hold = radial(k, reaction);
             }
-        }
-        let pulling = |k: usize| self.modes[k].hold == Hold::OnRod && petals[k].hold <= 0.0;
-        if (0..n).any(|k| active[k] && pulling(k)) {
-            for (k, on) in active.iter_mut().enumerate() {
-                *on = *on && !pulling(k);
-            }
-            sol = solve_rod(&rod, &rod_mp, &mp, parts, held, active, reaction)
-                .ok_or_else(singular)?;
         }
 
         // Derivatives.

@@ -190,10 +190,12 @@ impl<'a> FreePhase<'a> {
                 let (c, n) = contact_geometry(self.p, body);
                 let n_body = body.to_body(&n);
                 let normal = body.contact_normal_force(mp, &load.force, &load.moment, &c, &n_body);
-                // The rod pushes only: a pulling contact has released.
-                let push = normal.max(0.0);
-                let moment = load.moment + push * c.cross(&n_body);
-                Ok((force + push * n, moment, normal, off_held))
+                // Pulling or not, the contact acts until its located lift-off
+                // (N > 0 at every phase start, `settle_hold`): the stages
+                // past the event keep its formula, so f is smooth across the
+                // step that locates it (model.md §4.4).
+                let moment = load.moment + normal * c.cross(&n_body);
+                Ok((force + normal * n, moment, normal, off_held))
             }
             ContactModel::Hinge => {
                 let (c, n) = contact_geometry(self.p, body);
