@@ -833,5 +833,8 @@ fn a_monte_carlo_samples_rod_jump_follows_the_tolerance_across_its_lift_offs() {
     spec.solver.atol = 1e-13;
     let reference = jump(&spec);
     let error = (run - reference).abs() / reference.abs();
-    assert!(error <= 10.0 * 1e-5, "jump angle {run:e} vs {reference:e}: {error:.1e}");
+    assert!(
+        error <= 10.0 * 1e-5,
+        "jump angle {run:e} vs {reference:e}: {error:.1e}"
+    );
 }
