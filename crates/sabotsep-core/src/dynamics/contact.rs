@@ -13,20 +13,55 @@
 //! The contact holds while N > 0 and releases when N falls through zero; it
 //! does no work (C does not move along n̂ and the force has no tangential part).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::mass::MassProperties;
 
-/// J⁻¹ v in body axes (the eq. 7 tensor).
-fn inverse_inertia(mp: &MassProperties, v: &Vector3<f64>) -> Vector3<f64> {
-    mp.omega_from_h(v)
+/// The acceleration of body point C (`contact_body` = C − cg, body axes)
+/// per unit force e applied at C: A e = e/m + (J⁻¹(c × e)) × c. Independent
+/// of the loads.
+pub fn accel_per_unit_force(
+    mp: &MassProperties,
+    contact_body: &Vector3<f64>,
+    e: &Vector3<f64>,
+) -> Vector3<f64> {
+    let c = contact_body;
+    e * mp.inv_mass() + mp.omega_from_h(&c.cross(e)).cross(c)
 }
 
-/// The normal force the contact must exert, N (negative: the contact would
-/// have to pull, so it has released). All in body axes: the body's angular
-/// momentum `h_body` about the cg, `force_body` through the cg,
-/// `moment_body` about the cg, `contact_body` = C − cg, `normal_body` a unit
-/// vector (the caller has them there already).
+/// A of [`accel_per_unit_force`] as a matrix (its columns A x̂, A ŷ, A ẑ):
+/// A = I/m − [c]× J⁻¹ [c]×, symmetric positive definite (a kinetic-energy
+/// form).
+pub fn accel_per_unit_force_matrix(
+    mp: &MassProperties,
+    contact_body: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let per = |e: Vector3<f64>| accel_per_unit_force(mp, contact_body, &e);
+    Matrix3::from_columns(&[per(Vector3::x()), per(Vector3::y()), per(Vector3::z())])
+}
+
+/// The acceleration of body point C without a force at C (body axes):
+/// a_cg + ω̇ × c + ω × (ω × c), with a_cg = F/m and J ω̇ = M − ω × h, under
+/// `force_body` through the cg and `moment_body` about it.
+pub fn free_accel(
+    mp: &MassProperties,
+    h_body: &Vector3<f64>,
+    force_body: &Vector3<f64>,
+    moment_body: &Vector3<f64>,
+    contact_body: &Vector3<f64>,
+) -> Vector3<f64> {
+    let c = contact_body;
+    let omega = mp.omega_from_h(h_body);
+    let omega_dot = mp.omega_from_h(&(moment_body - omega.cross(h_body)));
+    force_body * mp.inv_mass() + omega_dot.cross(c) + omega.cross(&omega.cross(c))
+}
+
+/// The normal force the contact must exert, N (negative: the contact
+/// pulls; it acts so until its located lift-off, model.md §4.4). All in
+/// body axes: the body's angular momentum `h_body` about the cg,
+/// `force_body` through the cg, `moment_body` about the cg, `contact_body`
+/// = C − cg, `normal_body` a unit vector (the caller has them there
+/// already).
 pub fn normal_force(
     mp: &MassProperties,
     h_body: &Vector3<f64>,
@@ -35,17 +70,10 @@ pub fn normal_force(
     contact_body: &Vector3<f64>,
     normal_body: &Vector3<f64>,
 ) -> f64 {
-    let (c, n_b) = (contact_body, normal_body);
-    // Acceleration of C per unit normal force: independent of the loads, so
-    // its reciprocal is ready before they are.
-    let per_unit = n_b * mp.inv_mass() + inverse_inertia(mp, &c.cross(n_b)).cross(c);
-    let compliance_inv = 1.0 / n_b.dot(&per_unit);
-    let omega = mp.omega_from_h(h_body);
-    // Body-axis acceleration of C without the contact force.
-    let a_cg = force_body * mp.inv_mass();
-    let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(h_body)));
-    let a_c = a_cg + omega_dot.cross(c) + omega.cross(&omega.cross(c));
-    -n_b.dot(&a_c) * compliance_inv
+    let n_b = normal_body;
+    let compliance = n_b.dot(&accel_per_unit_force(mp, contact_body, n_b));
+    let a_c = free_accel(mp, h_body, force_body, moment_body, contact_body);
+    -n_b.dot(&a_c) / compliance
 }
 
 /// How a petal resting on the rod is held (model.md §4.4, `models.contact`).
@@ -117,15 +145,7 @@ pub fn hinge_reaction(
     contact_body: &Vector3<f64>,
     anchor_accel_body: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
-    let c = contact_body;
-    let per_unit = |e: Vector3<f64>| e * mp.inv_mass() + inverse_inertia(mp, &c.cross(&e)).cross(c);
-    let a = nalgebra::Matrix3::from_columns(&[
-        per_unit(Vector3::x()),
-        per_unit(Vector3::y()),
-        per_unit(Vector3::z()),
-    ]);
-    let omega = mp.omega_from_h(h_body);
-    let omega_dot = inverse_inertia(mp, &(moment_body - omega.cross(h_body)));
-    let a_free = force_body * mp.inv_mass() + omega_dot.cross(c) + omega.cross(&omega.cross(c));
+    let a = accel_per_unit_force_matrix(mp, contact_body);
+    let a_free = free_accel(mp, h_body, force_body, moment_body, contact_body);
     Some(a.cholesky()?.solve(&(anchor_accel_body - a_free)))
 }

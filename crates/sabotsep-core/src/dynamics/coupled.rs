@@ -6,6 +6,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
+use super::contact::{accel_per_unit_force, accel_per_unit_force_matrix, free_accel};
 use super::mass::MassProperties;
 use super::state::BodyState;
 
@@ -44,17 +45,19 @@ pub enum Constraint {
     /// n̂ · (acceleration of C per unit normal force on the petal) and
     /// n̂ · (acceleration of C without the contact force).
     Slide { per_unit: f64, free_accel: f64 },
-    /// The hinge: C's whole acceleration (§4.4.2). The 3×3 map from the
-    /// reaction on the petal to C's acceleration (symmetric positive
-    /// definite), and C's acceleration without the reaction.
+    /// The hinge: C's whole acceleration (§4.4.2). The inverse of the 3×3
+    /// map from the reaction on the petal to C's acceleration (D_i⁻¹,
+    /// symmetric positive definite), and C's acceleration without the
+    /// reaction.
     Pin {
-        per_unit: Matrix3<f64>,
+        inverse: Matrix3<f64>,
         free_accel: Vector3<f64>,
     },
 }
 
 /// The contact terms of a petal resting (`pinned` false) or pinned at C
-/// (`c` = C − cg, body axes).
+/// (`c` = C − cg, body axes); `None` where rounding left the map from the
+/// contact force to C's acceleration singular.
 pub fn contact_terms(
     mp: &MassProperties,
     s: &BodyState,
@@ -63,31 +66,36 @@ pub fn contact_terms(
     normal: Vector3<f64>,
     q: Vector3<f64>,
     pinned: bool,
-) -> ContactTerms {
-    let w = s.omega_body(mp);
-    let a_cg = part.att.transpose() * part.force * mp.inv_mass();
-    let m_b = part.att.transpose() * part.moment;
-    let w_dot = mp.omega_from_h(&(m_b - w.cross(&s.h_body)));
-    let a_c = a_cg + w_dot.cross(c) + w.cross(&w.cross(c));
-    let per = |e: Vector3<f64>| e * mp.inv_mass() + mp.omega_from_h(&c.cross(&e)).cross(c);
+) -> Option<ContactTerms> {
+    let (f_b, m_b) = (
+        part.att.transpose() * part.force,
+        part.att.transpose() * part.moment,
+    );
+    let a_c = free_accel(mp, &s.h_body, &f_b, &m_b, c);
     let constraint = if pinned {
-        let a_b = Matrix3::from_columns(&[per(Vector3::x()), per(Vector3::y()), per(Vector3::z())]);
+        let per_unit = part.att * accel_per_unit_force_matrix(mp, c) * part.att.transpose();
         Constraint::Pin {
-            per_unit: part.att * a_b * part.att.transpose(),
+            inverse: per_unit
+                .try_inverse()
+                .filter(|m| m.iter().all(|v| v.is_finite()))?,
             free_accel: part.att * a_c,
         }
     } else {
         let n_b = part.att.transpose() * normal;
+        let per_unit = n_b.dot(&accel_per_unit_force(mp, c, &n_b));
+        if per_unit <= 0.0 || !per_unit.is_finite() {
+            return None;
+        }
         Constraint::Slide {
-            per_unit: n_b.dot(&per(n_b)),
+            per_unit,
             free_accel: n_b.dot(&a_c),
         }
     };
-    ContactTerms {
+    Some(ContactTerms {
         normal,
         q,
         constraint,
-    }
+    })
 }
 
 /// The rod's acceleration and angular acceleration, N frame.
@@ -168,11 +176,6 @@ pub fn solve_rod(
             .as_ref()
             .expect("an active contact has terms")
     };
-    let pin_inverse = |per_unit: &Matrix3<f64>| {
-        per_unit
-            .try_inverse()
-            .filter(|m| m.iter().all(|v| v.is_finite()))
-    };
     for k in (0..parts.len()).filter(|&k| active[k]) {
         let c = terms(k);
         let centripetal = w.cross(&w.cross(&c.q));
@@ -181,9 +184,6 @@ pub fn solve_rod(
                 per_unit,
                 free_accel,
             } => {
-                if per_unit <= 0.0 || !per_unit.is_finite() {
-                    return None;
-                }
                 let bk = Vector6::from_iterator(
                     c.normal.iter().chain(c.q.cross(&c.normal).iter()).copied(),
                 );
@@ -192,10 +192,9 @@ pub fn solve_rod(
                 b -= bk * (ck / per_unit);
             }
             Constraint::Pin {
-                per_unit,
+                inverse: m,
                 free_accel,
             } => {
-                let m = pin_inverse(&per_unit)?;
                 let q = c.q.cross_matrix();
                 let (mq, qm) = (m * q, q * m);
                 let mut block = |r: usize, col: usize, v: Matrix3<f64>| {
@@ -231,9 +230,9 @@ pub fn solve_rod(
                     c.normal * ((ck + c.normal.dot(&bz)) / per_unit)
                 }
                 Constraint::Pin {
-                    per_unit,
+                    inverse,
                     free_accel,
-                } => pin_inverse(&per_unit)? * (centripetal - free_accel + bz),
+                } => inverse * (centripetal - free_accel + bz),
             }
         } else {
             Vector3::zeros()

@@ -536,7 +536,7 @@ impl<'a> AsymmetricSystem<'a> {
             let c_rest = point_of(p, &s, &p.pivot);
             let (_, normal_rest) = axis.gap(&c_rest, p.rod_radius);
             if matches!(mode.hold, Hold::OnRod | Hold::Pinned) {
-                part.contact = Some(contact_terms(
+                let terms = contact_terms(
                     &mp,
                     &s,
                     &part,
@@ -544,7 +544,8 @@ impl<'a> AsymmetricSystem<'a> {
                     rk * normal_rest,
                     rk * c_rest + station - rod.position,
                     mode.hold == Hold::Pinned,
-                ));
+                );
+                part.contact = Some(terms.ok_or_else(singular)?);
             }
             let mut hold = f64::NAN;
             let mut spring_load = (Vector3::zeros(), Vector3::zeros());
