@@ -19,20 +19,21 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.7): revision 659505b, the
-# last stop that landed, installed in its own environment and run by its
-# own copy of this script (10,000 samples), alternating with this tree: the
-# median of three runs, phase by phase. The machine's speed moves by a
-# fifth within minutes.
+# The previous version (docs/performance.md §1.0.8): revision 182aec4, the
+# last stop that landed, installed in its own environment and run by this
+# script (10,000 samples), alternating with this tree in one of the
+# machine's slow spells: the command wall and the core batch the median of
+# five runs, the other phases the mean of the two runs that timed every
+# phase. The machine's speed moves by a fifth within minutes.
 PREVIOUS = {
-    "command wall": 20.48,
-    "imports (case, study)": 0.42,
-    "case": 0.00,
-    "draws": 0.15,
-    "problem JSON": 0.21,
-    "core batch, 2 threads": 16.76,
-    "statistics": 0.18,
-    "convergence figure": 0.91,
+    "command wall": 21.81,
+    "imports (case, study)": 0.67,
+    "case": 0.01,
+    "draws": 0.24,
+    "problem JSON": 0.32,
+    "core batch, 2 threads": 16.02,
+    "statistics": 0.20,
+    "convergence figure": 1.55,
 }
 TARGET_S = 20.0
 
