@@ -47,8 +47,15 @@ const CAVITY_HINGE: &str = r#"{"preset": "modified", "scoop_geometry": "segments
     "scoop_loading": "cavity", "interaction": "paper", "pivot": "aft_end",
     "contact": "hinge", "attitude": "planar"}"#;
 
-fn problem(models: &str, rtol: f64, max_step: Option<f64>) -> Problem {
+/// hvp_009 with `models`, changed by `edit`, under DOP853 at `rtol`.
+fn problem_with(
+    models: &str,
+    rtol: f64,
+    max_step: Option<f64>,
+    edit: impl Fn(&mut ProblemSpec),
+) -> Problem {
     let mut spec: ProblemSpec = serde_json::from_str(HVP_009).unwrap();
+    edit(&mut spec);
     spec.models = serde_json::from_str(models).unwrap();
     spec.solver.method = Some("dop853".into());
     spec.solver.controller = Some(sabotsep_core::models::Controller::Standard);
@@ -68,9 +75,9 @@ fn column<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
 /// and outward pitch: at the end time, where every body's row is a step's
 /// end, and over all output rows (between steps: DOP853's continuous
 /// extension).
-fn error_over_tolerance(models: &str, rtol: f64) -> (f64, f64) {
-    let reference = simulate(&problem(models, 1e-13, Some(2e-6)));
-    let p = problem(models, rtol, None);
+fn error_over_tolerance(models: &str, rtol: f64, edit: impl Fn(&mut ProblemSpec)) -> (f64, f64) {
+    let reference = simulate(&problem_with(models, 1e-13, Some(2e-6), &edit));
+    let p = problem_with(models, rtol, None, &edit);
     let run = simulate(&p);
     assert!(
         run.error.is_none() && reference.error.is_none(),
@@ -112,8 +119,12 @@ fn error_over_tolerance(models: &str, rtol: f64) -> (f64, f64) {
 /// output row within 10× the tolerance. Without the load's switches located
 /// (model.md §3.9) the literal reading gave 3.8×, 14× and 330× at the end.
 fn assert_within_ten_times(models: &str) {
+    assert_within_ten_times_with(models, |_| {});
+}
+
+fn assert_within_ten_times_with(models: &str, edit: impl Fn(&mut ProblemSpec)) {
     for rtol in [1e-6, 1e-8, 1e-10] {
-        let (at_end, anywhere) = error_over_tolerance(models, rtol);
+        let (at_end, anywhere) = error_over_tolerance(models, rtol, &edit);
         assert!(
             at_end <= 10.0,
             "rtol {rtol:e}: {at_end:.1} × rtol at the end"
@@ -133,4 +144,20 @@ fn hvp_009_literal_reading_global_error_within_ten_times_the_tolerance() {
 #[test]
 fn hvp_009_cavity_hinge_reading_global_error_within_ten_times_the_tolerance() {
     assert_within_ten_times(CAVITY_HINGE);
+}
+
+/// The first scoop segment at 88° instead of 90°: a nearly flat conical
+/// strip, whose wetted arc runs through its pieces (dry, an arc, clamped at
+/// an end, wet all over) within a small turn of the wind. Each is a C²
+/// switch of the Newtonian load; straddled rather than located, they gave
+/// 18× the tolerance at 10⁻⁸ and 176× at 10⁻¹⁰ under the cavity–hinge
+/// reading (docs/performance.md §1.0.8).
+fn nearly_flat_scoop(spec: &mut ProblemSpec) {
+    spec.petal.scoop_angles[0] = 88f64.to_radians();
+}
+
+#[test]
+fn a_nearly_flat_scoop_segment_keeps_the_global_error_within_ten_times_the_tolerance() {
+    assert_within_ten_times_with(LITERAL, nearly_flat_scoop);
+    assert_within_ten_times_with(CAVITY_HINGE, nearly_flat_scoop);
 }
