@@ -203,7 +203,8 @@ impl BranchWatch {
         let mut changed = std::mem::take(&mut self.changed);
         let mut past = std::mem::take(&mut self.past);
         let mut held = false;
-        let at_start = self.at_start.clone();
+        // Lent to `bisect`, which borrows the watch.
+        let at_start = std::mem::take(&mut self.at_start);
         for width in [kink_tol, tol] {
             if width > tol && !may_hold {
                 continue;
@@ -222,17 +223,18 @@ impl BranchWatch {
                 // The branches at `after`: the unchanged parts on their
                 // start's, the changed ones as found there.
                 ws.dense(t, hs, y, bracket.1, &mut y_dense);
-                past.clone_from(&self.at_start);
+                past.clone_from(&at_start);
                 for &k in &changed {
                     past[k] = self.probe(sys, bracket.1, &y_dense, k);
                 }
             }
-            held = held_across(sys, &self.at_start, &past);
+            held = held_across(sys, &at_start, &past);
             if held {
                 break;
             }
         }
         let (before, after) = bracket;
+        self.at_start = at_start;
         self.past = past;
         self.changed = changed;
         self.y_dense = y_dense;

@@ -458,15 +458,14 @@ impl<'a> Run<'a> {
         if self.short.is_none() || self.short_refused {
             return None;
         }
-        let size = if self.branches.cut_pending() {
+        let (size, long) = if self.branches.cut_pending() {
             // `h` is the retake; h_resume is the long step that met the cut.
-            (h <= SHORT_RATIO * self.h_resume).then_some(h)?
+            (h, self.h_resume)
         } else {
             let ts = self.branches.next_predicted(t, self.dir)?;
-            let size = (ts - t).abs() * (1.0 + SHORT_MARGIN);
-            (size <= SHORT_RATIO * h).then_some(size)?
+            ((ts - t).abs() * (1.0 + SHORT_MARGIN), h)
         };
-        Some(size)
+        (size <= SHORT_RATIO * long).then_some(size)
     }
 
     /// The dense output's extra stages for the step of size `hs` from the
