@@ -8,7 +8,9 @@ the same figures for an earlier revision of the Python package:
   says what the process costs when other work shares the machine);
 - a symmetric study of 10,000 runs against the core batch on the same
   problems, run as the study runs them (station-only for a study that uses
-  them) (≥ 80 % of its throughput);
+  them) (≥ 80 % of its throughput): each study timed between two batches,
+  the median of 5 such ratios (``--pairs``), for the machine's speed moves
+  within seconds;
 - the core batch with station-only outputs against the full output table;
 - ``sabotsep montecarlo hvp_009 --samples 10000`` (asymmetric, ≤ 20 s),
   with ``--quick`` on 1,000 samples, scaled.
@@ -87,14 +89,31 @@ study = Study("sweep", patcher, sample_rows(perturb, patcher, 1, runs), chunk_si
 start = time.perf_counter()
 problems = [p for c in range(study.n_chunks) for p in study.problems(c)]
 build = time.perf_counter() - start
-start = time.perf_counter()
-run_chunk(problems, list(DEFAULT_STATIONS_M), 2)  # the core batch as the study runs it
-core = time.perf_counter() - start
-with tempfile.TemporaryDirectory() as tmp:
+
+
+def core():
     start = time.perf_counter()
-    run_study(study, Path(tmp) / "s", ThreadExecutor(2), progress=open("/dev/null", "w"))
-    whole = time.perf_counter() - start
-print(json.dumps({"build": build, "core": core, "whole": whole}))
+    run_chunk(problems, list(DEFAULT_STATIONS_M), 2)  # the core batch as the study runs it
+    return time.perf_counter() - start
+
+
+def whole():
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        run_study(study, Path(tmp) / "s", ThreadExecutor(2), progress=open("/dev/null", "w"))
+        return time.perf_counter() - start
+
+
+# The machine's speed moves within seconds (docs/performance.md §1.0), so
+# each study is timed between two core batches and the share is the median
+# of those pairs' ratios.
+pairs = []
+for _ in range(int(sys.argv[2])):
+    before, study_s, after = core(), whole(), core()
+    pairs.append(((before + after) / 2, study_s))
+pairs.sort(key=lambda pair: pair[0] / pair[1])
+c, w = pairs[len(pairs) // 2]
+print(json.dumps({"build": build, "core": c, "whole": w, "share": c / w}))
 """
 
 STATIONS_ONLY = """
@@ -180,6 +199,9 @@ def main() -> None:
     parser.add_argument("--skip-montecarlo", action="store_true")
     parser.add_argument("--repeat", type=int, default=200)
     parser.add_argument("--runs", type=int, default=10_000, help="runs of the symmetric study")
+    parser.add_argument(
+        "--pairs", type=int, default=5, help="symmetric studies, each between two core batches"
+    )
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory() as tmp_name:
@@ -222,13 +244,12 @@ def main() -> None:
                 tree,
                 f"{1e3 * call:.2f}, core {1e3 * core:.2f}  (≤ {1e3 * TARGETS['simulate']:g})",
             )
-            study = tree.script(STUDY, str(args.runs))
+            study = tree.script(STUDY, str(args.runs), str(args.pairs))
             assert isinstance(study, dict)
-            share = study["core"] / study["whole"]
             put(
-                f"symmetric study {args.runs} / core batch",
+                f"symmetric study {args.runs} / core batch (median of {args.pairs})",
                 tree,
-                f"{share:.1%}  (study {study['whole']:.2f} s, batch {study['core']:.2f} s, "
+                f"{study['share']:.1%}  (study {study['whole']:.2f} s, batch {study['core']:.2f} s, "
                 f"problems {1e6 * study['build'] / args.runs:.0f} µs/run; ≥ 80 %)",
             )
         now = trees[-1]

@@ -76,7 +76,7 @@ def test_a_killed_worker_loses_nothing(client, serial, tmp_path):
     frame = run_study(_study(), tmp_path, executor)
     assert executor.killed
     pd.testing.assert_frame_equal(serial, frame)
-    assert len(list((tmp_path / "chunks").glob("*.parquet"))) == 12
+    assert len(list((tmp_path / "chunks").glob("*.arrow"))) == 12
 
 
 def test_montecarlo_from_python_on_a_client_equals_the_thread_pool(client):

@@ -182,7 +182,7 @@ def test_a_folder_with_files_is_refused_unless_forced(tmp_path):
 def test_a_forced_write_removes_subfolders_it_emptied_and_keeps_the_users(tmp_path):
     out = tmp_path / "study"
     with OutputFolder(out, "sweep"):
-        write_text(out / "chunks" / "chunk-000000.parquet", "a")
+        write_text(out / "chunks" / "chunk-000000.arrow", "a")
     (out / "mine").mkdir()
     (out / "mine" / "keep.txt").write_text("k")
     with OutputFolder(out, "sweep", force=True):
@@ -199,14 +199,14 @@ def test_files_listed_by_a_pattern_cost_one_manifest_entry_and_go_when_forced(
     real = OutputFolder._write_manifest
     monkeypatch.setattr(OutputFolder, "_write_manifest", lambda f: writes.append(1) or real(f))
     with OutputFolder(out, "montecarlo"):
-        record_files(out / "chunks" / "chunk-*.parquet")
+        record_files(out / "chunks" / "chunk-*.arrow")
         for i in range(50):
-            write_text(out / "chunks" / f"chunk-{i:06d}.parquet", "a")
+            write_text(out / "chunks" / f"chunk-{i:06d}.arrow", "a")
         write_text(out / "study.json", "{}")
     # one write for the pattern, one for study.json: not one per chunk
     assert len(writes) == 2
     manifest = json.loads((out / MANIFEST_FILE).read_text())
-    assert manifest["files"] == {"chunks/chunk-*.parquet": "montecarlo", "study.json": "montecarlo"}
+    assert manifest["files"] == {"chunks/chunk-*.arrow": "montecarlo", "study.json": "montecarlo"}
     (out / "chunks" / "mine.txt").write_text("k")
     with OutputFolder(out, "montecarlo", force=True):
         pass

@@ -7,6 +7,8 @@ import json
 
 import numpy as np
 import pandas as pd
+import pyarrow.feather as feather
+import pyarrow.parquet as pq
 import pytest
 from scipy import stats
 
@@ -148,7 +150,7 @@ def test_serial_threads_processes_identical_and_resume_loses_nothing(tmp_path):
     out = tmp_path / "resumed"
     with pytest.raises(StudyInterrupted):
         run_study(_symmetric_study(12, 3), out, ThreadExecutor(2), stop_after_chunks=2)
-    assert len(list((out / "chunks").glob("*.parquet"))) == 2
+    assert len(list((out / "chunks").glob("*.arrow"))) == 2
     with pytest.raises(StudyError, match="--resume"):
         run_study(_symmetric_study(12, 3), out)
     with pytest.raises(StudyError, match="differs"):
@@ -157,6 +159,21 @@ def test_serial_threads_processes_identical_and_resume_loses_nothing(tmp_path):
     pd.testing.assert_frame_equal(serial, resumed)
     # the table returned (this process's chunks kept in memory) is the one on disk
     stored = ChunkStore(tmp_path / "serial", _symmetric_study(12, 3).definition(), resume=True)
+    pd.testing.assert_frame_equal(serial, stored.assemble())
+
+    # a folder written before the chunks were Arrow files resumes from its Parquet chunks
+    legacy = tmp_path / "legacy"
+    with pytest.raises(StudyInterrupted):
+        run_study(_symmetric_study(12, 3), legacy, ThreadExecutor(2), stop_after_chunks=2)
+    for chunk in (legacy / "chunks").glob("*.arrow"):
+        pq.write_table(feather.read_table(chunk), chunk.with_suffix(".parquet"))
+        chunk.unlink()
+    with open(legacy / "chunks" / "chunk-000000.parquet", "rb") as f:
+        assert f.read(4) == b"PAR1"
+    resumed = run_study(_symmetric_study(12, 3), legacy, ThreadExecutor(2), resume=True)
+    pd.testing.assert_frame_equal(serial, resumed)
+    assert {p.suffix for p in (legacy / "chunks").iterdir()} == {".parquet", ".arrow"}
+    stored = ChunkStore(legacy, _symmetric_study(12, 3).definition(), resume=True)
     pd.testing.assert_frame_equal(serial, stored.assemble())
 
 

@@ -249,7 +249,7 @@ def test_out_writes_what_the_command_line_writes(tmp_path, ran):
     argv += ["--perturb", str(perturb), "--plate", "2m", "--chunk", "3", "--out", str(cli), "-q"]
     assert main(argv) == 0
     assert _files(ran.out) == _files(cli)
-    assert "plate_2m_dispersion.png" in _files(cli) and "chunks/chunk-000002.parquet" in _files(cli)
+    assert "plate_2m_dispersion.png" in _files(cli) and "chunks/chunk-000002.arrow" in _files(cli)
     pd.testing.assert_frame_equal(
         pd.read_parquet(cli / "samples.parquet"), pd.read_parquet(ran.out / "samples.parquet")
     )
@@ -308,7 +308,7 @@ def test_a_stopped_study_continues_where_it_stopped(tmp_path):
     stopping = Counting(stop_after=1)
     with pytest.raises(KeyboardInterrupt):
         _sweep(out=out, executor=lambda: stopping)
-    assert len(list((out / "chunks").glob("*.parquet"))) == 1
+    assert len(list((out / "chunks").glob("*.arrow"))) == 1
     assert not (out / "results.parquet").exists()
     rest = Counting()
     resumed = _sweep(out=out, executor=lambda: rest)
@@ -334,7 +334,7 @@ def test_a_different_study_in_the_folder_is_named_not_resumed(tmp_path):
     manifest = json.loads((out / MANIFEST_FILE).read_text())["files"]
     files = set(_files(out))
     listed = {f for f in files for entry in manifest if fnmatch.fnmatch(f, entry)}
-    assert listed == files and "chunks/chunk-*.parquet" in manifest
+    assert listed == files and "chunks/chunk-*.arrow" in manifest
     assert all(any(fnmatch.fnmatch(f, entry) for f in files) for entry in manifest)
 
 

@@ -175,7 +175,7 @@ def _record(target: Path) -> None:
 
 def record_files(pattern: Path) -> None:
     """List every file matching `pattern` (a glob on a file name, e.g.
-    DIR/chunks/chunk-*.parquet) as the writing command's, in one manifest
+    DIR/chunks/chunk-*.arrow) as the writing command's, in one manifest
     entry: a store of thousands of files (a study's chunks) writes the
     manifest once, not once per file (that was quadratic in the files)."""
     _record(pattern.parent.resolve() / pattern.name)

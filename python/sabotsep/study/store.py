@@ -1,7 +1,13 @@
-"""A study on disk: its definition, and one Parquet file per completed chunk,
-written as each completes (atomically: a chunk file exists only whole), so
-`--resume` after an interruption redoes only the chunks not on disk. Or a
-study in memory (`MemoryStore`, the Python functions' default)."""
+"""A study on disk: its definition, and one Arrow IPC file per completed
+chunk, written as each completes (atomically: a chunk file exists only
+whole), so `--resume` after an interruption redoes only the chunks not on
+disk. Or a study in memory (`MemoryStore`, the Python functions' default).
+
+The chunk files are the store's own (the study's table is `samples.parquet`
+and `.csv`): Arrow's file format, uncompressed, is written in a tenth of
+the time a Parquet file takes, on the thread that feeds the core the next
+chunk (docs/performance.md §1.0.9). A folder from before, whose chunks are
+Parquet files, resumes from them."""
 
 from __future__ import annotations
 
@@ -11,6 +17,7 @@ from typing import Any
 
 import pandas as pd
 import pyarrow as pa
+import pyarrow.feather as feather
 import pyarrow.parquet as pq
 
 from sabotsep.files import COMMAND_LINE, FolderOptions, record_files, replacing, write_text
@@ -18,7 +25,8 @@ from sabotsep.study.paths import StudyError
 
 MANIFEST = "study.json"
 CHUNKS = "chunks"
-CHUNK_FILES = "chunk-*.parquet"  # DIR/chunks/chunk-000042.parquet: chunk 42
+CHUNK_FILES = "chunk-*.arrow"  # DIR/chunks/chunk-000042.arrow: chunk 42
+PARQUET_CHUNK_FILES = "chunk-*.parquet"  # a folder written before, resumed
 
 
 def write_definition(directory: str | Path, definition: dict[str, Any]) -> Path:
@@ -61,20 +69,26 @@ class ChunkStore:
         # the chunks written by this process, kept so the table need not be read back
         self._written: dict[int, pa.Table] = {}
 
-    def _path(self, cid: int) -> Path:
-        return self.chunks / f"chunk-{cid:06d}.parquet"
+    def _path(self, cid: int, pattern: str = CHUNK_FILES) -> Path:
+        return self.chunks / pattern.replace("*", f"{cid:06d}")
 
     def done(self) -> set[int]:
-        return {int(p.stem.split("-")[1]) for p in self.chunks.glob(CHUNK_FILES)}
+        files = (*self.chunks.glob(CHUNK_FILES), *self.chunks.glob(PARQUET_CHUNK_FILES))
+        return {int(p.stem.split("-")[1]) for p in files}
 
     def write(self, cid: int, table: pa.Table) -> None:
         with replacing(self._path(cid)) as tmp:
-            pq.write_table(table, tmp)
+            feather.write_feather(table, tmp, compression="uncompressed")
         self._written[cid] = table
 
     def _chunk(self, cid: int) -> pa.Table:
         written = self._written.get(cid)
-        return written if written is not None else pq.read_table(self._path(cid))
+        if written is not None:
+            return written
+        path = self._path(cid)
+        if path.exists():
+            return feather.read_table(path)
+        return pq.read_table(self._path(cid, PARQUET_CHUNK_FILES))
 
     def assemble(self) -> pd.DataFrame:
         return assemble([self._chunk(c) for c in sorted(self.done())])

@@ -25,18 +25,16 @@ pub fn builtin_names() -> Vec<&'static str> {
 }
 
 /// A built-in table by its short name ("rkf78", "dopri54", ...). Each is
-/// parsed and validated once per process (parsing costs more than a whole
-/// trajectory), then cloned.
+/// parsed and validated on its first use in a process (its order check
+/// costs more than a whole trajectory, and a run needs one table), then
+/// cloned.
 pub fn builtin(name: &str) -> Result<Tableau, TableauError> {
-    static PARSED: OnceLock<Vec<Result<Tableau, TableauError>>> = OnceLock::new();
-    let parsed = PARSED.get_or_init(|| {
-        BUILTIN_JSON
-            .iter()
-            .map(|(_, json)| Tableau::from_json_str(json))
-            .collect()
-    });
+    static PARSED: [OnceLock<Result<Tableau, TableauError>>; BUILTIN_JSON.len()] =
+        [const { OnceLock::new() }; BUILTIN_JSON.len()];
     match BUILTIN_JSON.iter().position(|(key, _)| *key == name) {
-        Some(i) => parsed[i].clone(),
+        Some(i) => PARSED[i]
+            .get_or_init(|| Tableau::from_json_str(BUILTIN_JSON[i].1))
+            .clone(),
         None => Err(TableauError::UnknownBuiltin {
             name: name.to_string(),
             known: builtin_names().join(", "),

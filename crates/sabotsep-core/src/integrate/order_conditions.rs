@@ -61,12 +61,14 @@ fn multisets(
         out.push(stack.clone());
         return;
     }
+    // The trees are in non-decreasing order: none past the first too large fits.
     for (i, tree) in trees.iter().enumerate().skip(min_index) {
-        if tree.order <= remaining {
-            stack.push(i);
-            multisets(trees, remaining - tree.order, i, stack, out);
-            stack.pop();
+        if tree.order > remaining {
+            break;
         }
+        stack.push(i);
+        multisets(trees, remaining - tree.order, i, stack, out);
+        stack.pop();
     }
 }
 
