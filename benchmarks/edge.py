@@ -249,7 +249,8 @@ def main() -> None:
             put(
                 f"symmetric study {args.runs} / core batch (median of {args.pairs})",
                 tree,
-                f"{study['share']:.1%}  (study {study['whole']:.2f} s, batch {study['core']:.2f} s, "
+                f"{study['share']:.1%}  (study {study['whole']:.2f} s, "
+                f"batch {study['core']:.2f} s, "
                 f"problems {1e6 * study['build'] / args.runs:.0f} µs/run; ≥ 80 %)",
             )
         now = trees[-1]
