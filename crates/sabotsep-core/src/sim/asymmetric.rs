@@ -14,8 +14,8 @@ use super::Outcome;
 use crate::aero::branch::HeldPieces;
 use crate::aero::interaction::{rod_underside_load, InteractionPose, Pitch};
 use crate::aero::{AeroError, Load};
-use crate::dynamics::contact::ContactModel;
-use crate::dynamics::coupled::{contact_terms, solve_rod, Part};
+use crate::dynamics::contact::{ContactModel, ContactSprings};
+use crate::dynamics::coupled::{contact_terms, solve_rod, Part, RodSolution};
 use crate::dynamics::rigid_body::{derivative, renormalise};
 use crate::dynamics::state::{AttitudeForm, BodyState};
 use crate::integrate::{self, Direction, EventSpec, OdeSystem, RhsError, Status};
@@ -157,11 +157,12 @@ struct RegimeLoads {
     branch: u64,
 }
 
-/// `held`: the token of the pieces kept through a step (model.md §3.9).
+/// `held`: the token of the pieces kept through a step (model.md §3.9);
+/// `gaps`: the petal's channel gaps to the rod (`channel_gaps`).
 fn petal_loads(
     p: &Problem,
     s: &BodyState,
-    rod: &RodAxis,
+    gaps: ChannelGaps,
     regime: Regime,
     held: Option<u64>,
 ) -> Result<RegimeLoads, AeroError> {
@@ -179,7 +180,7 @@ fn petal_loads(
     let interaction = p.interaction.load(
         &p.interaction_surfaces,
         &p.flow,
-        &interaction_pose(p, s, rod),
+        &interaction_pose(p, s, gaps),
         pieces.as_ref(),
     )?;
     let acting = interaction.load.moved(&Vector3::zeros(), &p.geometry.cg);
@@ -192,15 +193,32 @@ fn petal_loads(
     })
 }
 
-/// The interaction model's pose of petal `s` beside the moving rod: its
-/// pitch in the wind and its channel's gaps to the rod (model.md §7.6).
-fn interaction_pose(p: &Problem, s: &BodyState, rod: &RodAxis) -> InteractionPose {
+/// The gaps of a petal's channel to the moving rod's surface, m: at the
+/// scoop's inner corner (the underside's front end) and at its aft end
+/// (model.md §7.6). One home for the interaction model's pose and the
+/// petal's clearance.
+#[derive(Debug, Clone, Copy)]
+struct ChannelGaps {
+    corner: f64,
+    aft: f64,
+}
+
+fn channel_gaps(p: &Problem, s: &BodyState, rod: &RodAxis) -> ChannelGaps {
     let u = &p.geometry.underside;
     let gap = |q: Vector3<f64>| rod.gap(&point_of(p, s, &q), p.rod_radius).0;
+    ChannelGaps {
+        corner: gap(Vector3::new(0.0, u.r, u.z1)),
+        aft: gap(Vector3::new(0.0, u.r, u.z0)),
+    }
+}
+
+/// The interaction model's pose of petal `s` beside the moving rod: its
+/// pitch in the wind and its channel's gaps (model.md §7.6).
+fn interaction_pose(p: &Problem, s: &BodyState, gaps: ChannelGaps) -> InteractionPose {
     InteractionPose {
         pitch: Pitch::of_wind(&petal::wind_body(p, s)),
-        corner_gap: gap(Vector3::new(0.0, u.r, u.z1)),
-        aft_gap: gap(Vector3::new(0.0, u.r, u.z0)),
+        corner_gap: gaps.corner,
+        aft_gap: gaps.aft,
     }
 }
 
@@ -399,7 +417,7 @@ impl<'a> AsymmetricSystem<'a> {
             return petal::branch(p, regime, &s).map_err(rhs_err);
         }
         let rod = self.rod_state(y).map_err(rhs_err)?;
-        let pose = interaction_pose(p, &s, &self.rod_axis(&rod, k));
+        let pose = interaction_pose(p, &s, channel_gaps(p, &s, &self.rod_axis(&rod, k)));
         let branch = p
             .interaction
             .branch(&p.interaction_surfaces, &p.flow, &pose);
@@ -463,8 +481,8 @@ impl<'a> AsymmetricSystem<'a> {
     fn margin_alone(&self, y: &[f64], k: usize) -> Result<f64, RhsError> {
         let s = self.petal_state(y, k).map_err(rhs_err)?;
         let rod = self.rod_state(y).map_err(rhs_err)?;
-        let axis = self.rod_axis(&rod, k);
-        let loads = petal_loads(self.p, &s, &axis, Regime::Interaction, self.held_tokens[k])
+        let gaps = channel_gaps(self.p, &s, &self.rod_axis(&rod, k));
+        let loads = petal_loads(self.p, &s, gaps, Regime::Interaction, self.held_tokens[k])
             .map_err(rhs_err)?;
         switch_margin(self.p, &s, &loads.acting)
     }
@@ -480,120 +498,166 @@ impl<'a> AsymmetricSystem<'a> {
     }
 
     fn compute(&mut self, y: &[f64], reuse: Option<Eval>) -> Result<Eval, RhsError> {
-        let p = self.p;
-        let n = self.ids.len();
-        let mp = p.geometry.mass_properties;
         let rod = self.rod_state(y).map_err(rhs_err)?;
-        let rod_mp = self.rod.rod.mass_properties;
-        let station = self.station();
-        let rod_axis_n = rod.to_inertial(&Vector3::x());
-        let c_body = p.pivot - p.geometry.cg;
-        let u = &p.geometry.underside;
-
-        // Per petal: loads, and everything the coupled solve needs, in N.
         let (mut petals, mut dydt) = match reuse {
             Some(e) => (e.petals, e.dydt),
-            None => (Vec::with_capacity(n), vec![0.0; y.len()]),
+            None => (Vec::with_capacity(self.ids.len()), vec![0.0; y.len()]),
         };
         petals.clear();
         let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.parts.clear();
+        scratch.springs.clear();
+        for k in 0..self.ids.len() {
+            let (part, pe, springs) = self.petal_part(y, k, &rod)?;
+            scratch.parts.push(part);
+            scratch.springs.push(springs);
+            petals.push(pe);
+        }
+        let sol = self.coupled_solve(&rod, &mut scratch, &mut petals)?;
+        self.derivatives(y, &rod, &sol, &scratch, &petals, &mut dydt)?;
+        self.scratch = scratch;
+        Ok(Eval {
+            petals,
+            rod,
+            rod_accel: (sol.accel, sol.alpha),
+            dydt,
+            margins: false,
+        })
+    }
+
+    /// Petal `k`'s loads, and everything the coupled solve needs of it, in
+    /// N; its evaluation (the hold's function of a contact is filled in by
+    /// the solve); and the springs' load on it (force N, moment about its
+    /// cg, body axes; zero unless sprung).
+    fn petal_part(
+        &self,
+        y: &[f64],
+        k: usize,
+        rod: &BodyState,
+    ) -> Result<(Part, PetalEval, ForceMoment), RhsError> {
+        let p = self.p;
+        let mp = p.geometry.mass_properties;
+        let station = self.station();
+        let s = self.petal_state(y, k).map_err(rhs_err)?;
+        let rk = self.rest[k];
+        let axis = self.rod_axis(rod, k);
+        let mode = self.modes[k];
+        let gaps = channel_gaps(p, &s, &axis);
+        let loads = petal_loads(p, &s, gaps, mode.regime, self.held_tokens[k]).map_err(rhs_err)?;
+        let act = loads.acting;
+        let att = rk * s.attitude.to_rotation_matrix().into_inner();
+        let x_n = rk * s.position + station;
+        let mut part = Part {
+            att,
+            x: x_n,
+            force: att * act.force,
+            moment: att * act.moment,
+            omega: att * s.omega_body(&mp),
+            h: att * s.h_body,
+            share: None,
+            contact: None,
+        };
+        if let Some(underside) = loads.underside {
+            // model.md §7.6: the rod carries the channel's reaction.
+            let share = rod_underside_load(&underside);
+            let o_n = x_n - att * p.geometry.cg;
+            let f = att * share.force;
+            part.share = Some((f, att * share.moment + (o_n - rod.position).cross(&f)));
+        }
+        if matches!(mode.hold, Hold::OnRod | Hold::Pinned) {
+            let c_rest = point_of(p, &s, &p.pivot);
+            let (_, normal_rest) = axis.gap(&c_rest, p.rod_radius);
+            let terms = contact_terms(
+                &mp,
+                &s,
+                &part,
+                &(p.pivot - p.geometry.cg),
+                rk * normal_rest,
+                rk * c_rest + station - rod.position,
+                mode.hold == Hold::Pinned,
+            );
+            part.contact = Some(terms.ok_or_else(singular)?);
+        }
+        let mut hold = f64::NAN;
+        let mut springs_load = (Vector3::zeros(), Vector3::zeros());
+        if let (Hold::Sprung, ContactModel::Springs(springs)) = (mode.hold, p.contact) {
+            let sprung = self.sprung(k, &s, &att, rod, &axis, &springs);
+            hold = sprung.hold;
+            springs_load = sprung.on_petal;
+            let (f, m) = part.share.unwrap_or_default();
+            part.share = Some((f + sprung.on_rod.0, m + sprung.on_rod.1));
+        }
+        let pe = PetalEval {
+            state: s,
+            loads,
+            acting: act,
+            hold,
+            front_gap: gaps.corner,
+            clearance: gaps.corner.min(gaps.aft),
+        };
+        Ok((part, pe, springs_load))
+    }
+
+    /// The contact springs of sprung petal `k` (model.md §7.6.3): an
+    /// internal pair at each station, the petal's force f and the rod's −f
+    /// at the same point.
+    fn sprung(
+        &self,
+        k: usize,
+        s: &BodyState,
+        att: &Matrix3<f64>,
+        rod: &BodyState,
+        axis: &RodAxis,
+        springs: &ContactSprings,
+    ) -> Sprung {
+        let p = self.p;
+        let (rk, station) = (self.rest[k], self.station());
+        let rod_axis_n = rod.to_inertial(&Vector3::x());
+        let mut lowest = f64::INFINITY;
+        let mut on_petal = (Vector3::zeros(), Vector3::zeros());
+        let mut on_rod = (Vector3::zeros(), Vector3::zeros());
+        for q in spring_stations(p) {
+            let at = point_of(p, s, &q);
+            let (gap, normal) = axis.gap(&at, p.rod_radius);
+            let at_n = rk * at + station;
+            // The rod's material point that held the station at t = 0 (the
+            // rod starts at N's origin, unturned).
+            let anchor = rod.position + rod.to_inertial(&(rk * q + station));
+            let shift = (at_n - anchor).dot(&rod_axis_n);
+            let f = springs.force(gap, &(rk * normal), shift, &rod_axis_n);
+            on_petal.0 += f;
+            on_petal.1 += (q - p.geometry.cg).cross(&(att.transpose() * f));
+            on_rod.0 -= f;
+            on_rod.1 += (at_n - rod.position).cross(&(-f));
+            lowest = lowest.min(gap);
+        }
+        Sprung {
+            hold: springs.gap + START_SLACK - lowest,
+            on_petal,
+            on_rod,
+        }
+    }
+
+    /// The coupled solve with every resting petal in contact (model.md
+    /// §7.6.4): the rod's motion, each contact's reaction and, from it,
+    /// the contact's lift-off function (its radial reaction). Each
+    /// contact, sliding or pinned, acts pulling or not until its located
+    /// release (every one pushes at a phase start, `settle`): the stages
+    /// past the event keep its formula, so f is smooth across the step
+    /// that locates it.
+    fn coupled_solve(
+        &self,
+        rod: &BodyState,
+        scratch: &mut Scratch,
+        petals: &mut [PetalEval],
+    ) -> Result<RodSolution, RhsError> {
         let Scratch {
             parts,
             held,
             active,
             reaction,
-            springs: spring_loads,
-        } = &mut scratch;
-        spring_loads.clear();
-        parts.clear();
-        for k in 0..n {
-            let s = self.petal_state(y, k).map_err(rhs_err)?;
-            let rk = self.rest[k];
-            let axis = self.rod_axis(&rod, k);
-            let mode = self.modes[k];
-            let loads =
-                petal_loads(p, &s, &axis, mode.regime, self.held_tokens[k]).map_err(rhs_err)?;
-            let act = loads.acting;
-            let att = rk * s.attitude.to_rotation_matrix().into_inner();
-            let x_n = rk * s.position + station;
-            let mut part = Part {
-                att,
-                x: x_n,
-                force: att * act.force,
-                moment: att * act.moment,
-                omega: att * s.omega_body(&mp),
-                h: att * s.h_body,
-                share: None,
-                contact: None,
-            };
-            if let Some(underside) = loads.underside {
-                // model.md §7.6: the rod carries the channel's reaction.
-                let share = rod_underside_load(&underside);
-                let o_n = x_n - att * p.geometry.cg;
-                let f = att * share.force;
-                part.share = Some((f, att * share.moment + (o_n - rod.position).cross(&f)));
-            }
-            let c_rest = point_of(p, &s, &p.pivot);
-            let (_, normal_rest) = axis.gap(&c_rest, p.rod_radius);
-            if matches!(mode.hold, Hold::OnRod | Hold::Pinned) {
-                let terms = contact_terms(
-                    &mp,
-                    &s,
-                    &part,
-                    &c_body,
-                    rk * normal_rest,
-                    rk * c_rest + station - rod.position,
-                    mode.hold == Hold::Pinned,
-                );
-                part.contact = Some(terms.ok_or_else(singular)?);
-            }
-            let mut hold = f64::NAN;
-            let mut spring_load = (Vector3::zeros(), Vector3::zeros());
-            if let (Hold::Sprung, ContactModel::Springs(springs)) = (mode.hold, p.contact) {
-                // model.md §7.6.3: an internal pair at each station, the
-                // petal's force f and the rod's −f at the same point.
-                let mut lowest = f64::INFINITY;
-                let (mut rod_f, mut rod_m) = (Vector3::zeros(), Vector3::zeros());
-                for q in spring_stations(p) {
-                    let at = point_of(p, &s, &q);
-                    let (gap, normal) = axis.gap(&at, p.rod_radius);
-                    let at_n = rk * at + station;
-                    // The rod's material point that held the station at
-                    // t = 0 (the rod starts at N's origin, unturned).
-                    let anchor = rod.position + rod.to_inertial(&(rk * q + station));
-                    let shift = (at_n - anchor).dot(&rod_axis_n);
-                    let f = springs.force(gap, &(rk * normal), shift, &rod_axis_n);
-                    spring_load.0 += f;
-                    spring_load.1 += (q - p.geometry.cg).cross(&(att.transpose() * f));
-                    rod_f -= f;
-                    rod_m += (at_n - rod.position).cross(&(-f));
-                    lowest = lowest.min(gap);
-                }
-                hold = springs.gap + START_SLACK - lowest;
-                let (f, m) = part.share.unwrap_or_default();
-                part.share = Some((f + rod_f, m + rod_m));
-            }
-            let front = point_of(p, &s, &Vector3::new(0.0, u.r, u.z1));
-            let aft = point_of(p, &s, &Vector3::new(0.0, u.r, u.z0));
-            let front_gap = axis.gap(&front, p.rod_radius).0;
-            spring_loads.push(spring_load);
-            petals.push(PetalEval {
-                state: s,
-                loads,
-                acting: act,
-                hold,
-                front_gap,
-                clearance: front_gap.min(axis.gap(&aft, p.rod_radius).0),
-            });
-            parts.push(part);
-        }
-
-        // The coupled solve with every resting petal in contact gives the
-        // lift-off functions (the radial reactions) and the dynamics. Each
-        // contact, sliding or pinned, acts pulling or not until its located
-        // release (every one pushes at a phase start, `settle`): the
-        // stages past the event keep its formula, so f is smooth across the
-        // step that locates it (model.md §7.6.4).
+            ..
+        } = scratch;
         active.clear();
         active.extend(
             self.modes
@@ -602,27 +666,44 @@ impl<'a> AsymmetricSystem<'a> {
         );
         held.clear();
         held.extend(self.modes.iter().map(|m| m.hold == Hold::Held));
-        reaction.resize(n, Vector3::zeros());
-        let radial = |k: usize, r: &[Vector3<f64>]| {
-            parts[k]
-                .contact
-                .as_ref()
-                .map_or(0.0, |c| r[k].dot(&c.normal))
-        };
-        let sol =
-            solve_rod(&rod, &rod_mp, &mp, parts, held, active, reaction).ok_or_else(singular)?;
-        for k in 0..n {
-            if active[k] {
-                petals[k].hold = radial(k, reaction);
+        reaction.resize(parts.len(), Vector3::zeros());
+        let mp = self.p.geometry.mass_properties;
+        let sol = solve_rod(
+            rod,
+            &self.rod.rod.mass_properties,
+            &mp,
+            parts,
+            held,
+            active,
+            reaction,
+        )
+        .ok_or_else(singular)?;
+        for (k, pe) in petals.iter_mut().enumerate() {
+            if let (true, Some(c)) = (active[k], parts[k].contact.as_ref()) {
+                pe.hold = reaction[k].dot(&c.normal);
             }
         }
+        Ok(sol)
+    }
 
-        // Derivatives.
+    /// Every body's state derivative from its loads and the coupled solve.
+    fn derivatives(
+        &self,
+        y: &[f64],
+        rod: &BodyState,
+        sol: &RodSolution,
+        scratch: &Scratch,
+        petals: &[PetalEval],
+        dydt: &mut [f64],
+    ) -> Result<(), RhsError> {
+        let p = self.p;
+        let mp = p.geometry.mass_properties;
+        let rod_mp = self.rod.rod.mass_properties;
+        let c_body = p.pivot - p.geometry.cg;
         let m = self.petal_len();
         let omega_rod = rod.omega_inertial(&rod_mp);
-        for k in 0..n {
-            let (o, part, pe) = (k * m, &parts[k], &petals[k]);
-            let rk_t = self.rest[k].transpose();
+        for (k, (part, pe)) in scratch.parts.iter().zip(petals).enumerate() {
+            let o = k * m;
             let (force_n, moment_b) = match self.modes[k].hold {
                 Hold::Held => {
                     // Rigidly with the rod: a = a_R + α × r + ω × (ω × r),
@@ -634,12 +715,12 @@ impl<'a> AsymmetricSystem<'a> {
                     (mp.mass * a, h_dot + w.cross(&pe.state.h_body))
                 }
                 _ => {
-                    let (spring_f, spring_m) = spring_loads[k];
+                    let (spring_f, spring_m) = scratch.springs[k];
                     let mut f = part.force + spring_f;
                     let mut mo = pe.acting.moment + spring_m;
-                    if active[k] {
-                        f += reaction[k];
-                        mo += c_body.cross(&(part.att.transpose() * reaction[k]));
+                    if scratch.active[k] {
+                        f += scratch.reaction[k];
+                        mo += c_body.cross(&(part.att.transpose() * scratch.reaction[k]));
                     }
                     (f, mo)
                 }
@@ -648,7 +729,7 @@ impl<'a> AsymmetricSystem<'a> {
                 p.attitude,
                 &mp,
                 &y[o..o + m],
-                &(rk_t * force_n),
+                &(self.rest[k].transpose() * force_n),
                 &moment_b,
                 &mut dydt[o..o + m],
             )
@@ -666,16 +747,18 @@ impl<'a> AsymmetricSystem<'a> {
             &(h_dot + w_b.cross(&rod.h_body)),
             &mut dydt[o..o + 13],
         )
-        .map_err(rhs_err)?;
-        self.scratch = scratch;
-        Ok(Eval {
-            petals,
-            rod,
-            rod_accel: (sol.accel, sol.alpha),
-            dydt,
-            margins: false,
-        })
+        .map_err(rhs_err)
     }
+}
+
+/// A sprung petal's springs at one evaluation (`AsymmetricSystem::sprung`).
+struct Sprung {
+    /// The hold's function: g + slack − the lowest station's gap, m.
+    hold: f64,
+    /// Force (N) and moment about the cg (body axes) on the petal.
+    on_petal: ForceMoment,
+    /// Force and moment about the rod's cg on the rod, N.
+    on_rod: ForceMoment,
 }
 
 impl OdeSystem for AsymmetricSystem<'_> {
