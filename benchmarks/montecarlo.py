@@ -19,21 +19,20 @@ import time
 import warnings
 from pathlib import Path
 
-# The previous version (docs/performance.md §1.0.8): revision 182aec4, the
-# last stop that landed, installed in its own environment and run by this
-# script (10,000 samples), alternating with this tree in one of the
-# machine's slow spells: the command wall and the core batch the median of
-# five runs, the other phases the mean of the two runs that timed every
-# phase. The machine's speed moves by a fifth within minutes.
+# The previous version (docs/performance.md §1.0.9): revision ad791fd, the
+# last stop that landed, installed in its own environment and run
+# alternating with this tree in one of the machine's slow spells: the
+# command wall the median of six runs, the phases the mean of the two runs
+# of this script. The machine's speed moves by a fifth within minutes.
 PREVIOUS = {
-    "command wall": 21.81,
-    "imports (case, study)": 0.67,
+    "command wall": 20.72,
+    "imports (case, study)": 0.61,
     "case": 0.01,
-    "draws": 0.24,
-    "problem JSON": 0.32,
-    "core batch, 2 threads": 16.02,
-    "statistics": 0.20,
-    "convergence figure": 1.55,
+    "draws": 0.28,
+    "problem JSON": 0.38,
+    "core batch, 2 threads": 15.30,
+    "statistics": 0.18,
+    "convergence figure": 1.27,
 }
 TARGET_S = 20.0
 
