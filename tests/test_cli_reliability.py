@@ -148,7 +148,7 @@ def test_a_scheduler_file_is_accepted(tmp_path):
 
 def test_ctrl_c_says_how_to_resume_and_resume_finishes(tmp_path):
     out = tmp_path / "mc"
-    argv = ["montecarlo", "hvp_009", *SHORT, "--samples", "600", "--seed", "1", "--chunk", "2"]
+    argv = ["montecarlo", "hvp_009", *SHORT, "--samples", "1000", "--seed", "1", "--chunk", "2"]
     proc = subprocess.Popen(
         [sys.executable, "-m", "sabotsep", *argv, "--out", str(out)],
         stderr=subprocess.PIPE,
