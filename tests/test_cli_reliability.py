@@ -148,11 +148,14 @@ def test_a_scheduler_file_is_accepted(tmp_path):
 
 def test_ctrl_c_says_how_to_resume_and_resume_finishes(tmp_path):
     out = tmp_path / "mc"
-    argv = ["montecarlo", "hvp_009", *SHORT, "--samples", "1000", "--seed", "1", "--chunk", "2"]
+    argv = ["montecarlo", "hvp_009", *SHORT, "--samples", "120", "--seed", "1", "--chunk", "2"]
     proc = subprocess.Popen(
         [sys.executable, "-m", "sabotsep", *argv, "--out", str(out)],
         stderr=subprocess.PIPE,
         text=True,
+        # As in a terminal: a suite started in the background inherits
+        # SIGINT ignored, and Python then never raises KeyboardInterrupt.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     chunks = out / "chunks"
     while proc.poll() is None and not (chunks.is_dir() and any(chunks.glob("chunk-*"))):
