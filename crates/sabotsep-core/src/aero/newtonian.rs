@@ -373,8 +373,8 @@ fn wetted_arc_moments(a: f64, b: f64, c: f64, az: &Azimuths, held: Option<u64>) 
 /// arc g < 0 of g = a + A cos(φ − φ*), its centre opposite φ* = atan2(b, c)
 /// and its half-width.
 fn wetted_arc(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
-    changes_sign(a, b, c).then(|| {
-        let amp = amplitude(b, c);
+    let amp = amplitude(b, c);
+    changes_sign(a, amp).then(|| {
         let centre = (-b).atan2(-c);
         (centre, std::f64::consts::PI - (-a / amp).acos())
     })
@@ -386,9 +386,9 @@ fn amplitude(b: f64, c: f64) -> f64 {
     (b * b + c * c).sqrt()
 }
 
-/// Whether g = a + b sin φ + c cos φ has roots: A > |a|.
-fn changes_sign(a: f64, b: f64, c: f64) -> bool {
-    amplitude(b, c) > a.abs()
+/// Whether g = a + A cos(φ − φ*) has roots: A > |a| (`amp` = A).
+fn changes_sign(a: f64, amp: f64) -> bool {
+    amp > a.abs()
 }
 
 /// The pieces of [`wetted_arc_piece`] (model.md §3.9).
@@ -415,7 +415,7 @@ const SPLIT: u64 = BOTH_ENDS + 1;
 /// lies outside the range; with both ends wet, 15 where the dry arc
 /// (centred on atan2(b, c)) lies inside it, splitting the wetted part in two.
 fn wetted_arc_piece(a: f64, b: f64, c: f64, az: &Azimuths) -> u64 {
-    if !changes_sign(a, b, c) {
+    if !changes_sign(a, amplitude(b, c)) {
         return if a < 0.0 { WET } else { DRY };
     }
     let wet_at = |(sin, cos): (f64, f64)| u64::from(a + b * sin + c * cos < 0.0);
